@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.20)
+project(sift VERSION 0.1.0 LANGUAGES C CXX)  # C: FindHDF5's C component and MPI::MPI_C need it
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SIFT_NATIVE "Compile for this CPU (-march=native: AVX-512 in the DEM loops)" ON)
+option(SIFT_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(SIFT_FUZZ "Build the libFuzzer target for the case reader (needs clang)" OFF)
+option(SIFT_BUILD_TESTS "Build the test suite" ON)
+option(SIFT_BUILD_BENCH "Build the benchmark programs" ON)
+
+add_compile_options(-Wall -Wextra)
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+if(SIFT_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(SIFT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode arkode nvecserial
+  sunmatrixband sunlinsolband sunmatrixdense sunlinsoldense)
+find_package(GSL REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(tomlplusplus 3 REQUIRED)
+find_package(CLI11 2 REQUIRED)
+find_package(fmt 9 REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(MPI COMPONENTS C CXX)
+
+# Version and commit, baked into run files (DESIGN §8 root attributes).
+execute_process(COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE SIFT_GIT_COMMIT
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT SIFT_GIT_COMMIT)
+  set(SIFT_GIT_COMMIT "unknown")
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
+include(SiftLibrary)
+
+add_subdirectory(common)
+add_subdirectory(dem)
+add_subdirectory(continuum)
+add_subdirectory(coupling)
+add_subdirectory(apps)
+
+if(SIFT_BUILD_TESTS)
+  find_package(Catch2 2 REQUIRED)
+  include(CTest)
+  include(Catch)
+  add_subdirectory(tests)
+endif()
+if(SIFT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(SIFT_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -1,0 +1,6 @@
+add_executable(sift sift_main.cpp)
+target_link_libraries(sift PRIVATE sift_coupling CLI11::CLI11 fmt::fmt)
+if(MPI_CXX_FOUND)
+  target_link_libraries(sift PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(sift PRIVATE SIFT_HAVE_MPI=1)
+endif()

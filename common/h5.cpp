@@ -1,0 +1,287 @@
+#include "sift/h5/h5.hpp"
+
+#include <hdf5.h>
+
+#include <type_traits>
+
+#include "sift/error.hpp"
+
+namespace sift::h5 {
+
+namespace {
+
+// HDF5 prints its own error stack to stderr by default; sift reports errors itself.
+struct SilenceHdf5 {
+  SilenceHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+};
+const SilenceHdf5 silence_hdf5;
+
+int close_file(std::int64_t id) { return H5Fclose(id); }
+int close_group(std::int64_t id) { return H5Gclose(id); }
+int close_dataset(std::int64_t id) { return H5Dclose(id); }
+int close_space(std::int64_t id) { return H5Sclose(id); }
+int close_attr(std::int64_t id) { return H5Aclose(id); }
+int close_type(std::int64_t id) { return H5Tclose(id); }
+int close_plist(std::int64_t id) { return H5Pclose(id); }
+
+template <class T>
+hid_t native_type() {
+  if constexpr (std::is_same_v<T, double>) return H5T_NATIVE_DOUBLE;
+  if constexpr (std::is_same_v<T, std::int64_t>) return H5T_NATIVE_INT64;
+  if constexpr (std::is_same_v<T, std::int32_t>) return H5T_NATIVE_INT32;
+}
+
+std::vector<hsize_t> to_hsize(const Dims& dims) { return {dims.begin(), dims.end()}; }
+
+std::uint64_t element_count(const Dims& dims) {
+  std::uint64_t n = 1;
+  for (auto d : dims) n *= d;
+  return n;
+}
+
+Handle simple_space(const Dims& dims) {
+  if (dims.empty()) return Handle(H5Screate(H5S_SCALAR), close_space);
+  auto h = to_hsize(dims);
+  return Handle(H5Screate_simple(static_cast<int>(h.size()), h.data(), nullptr), close_space);
+}
+
+template <class T>
+void write_dataset(const Group& g, const std::string& name, std::span<const T> data,
+                   const Dims& dims, const std::string& object) {
+  if (element_count(dims) != data.size())
+    throw IoError(g.file_path(), object, "shape does not match the number of values");
+  if (g.exists(name) && H5Ldelete(g.id(), name.c_str(), H5P_DEFAULT) < 0)
+    throw IoError(g.file_path(), object, "cannot replace the existing dataset");
+  Handle space = simple_space(dims);
+  Handle lcpl(H5Pcreate(H5P_LINK_CREATE), close_plist);
+  H5Pset_create_intermediate_group(lcpl.id(), 1);
+  Handle dset(H5Dcreate2(g.id(), name.c_str(), native_type<T>(), space.id(), lcpl.id(),
+                         H5P_DEFAULT, H5P_DEFAULT),
+              close_dataset);
+  if (!dset.valid()) throw IoError(g.file_path(), object, "cannot create dataset");
+  if (!data.empty() &&
+      H5Dwrite(dset.id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
+    throw IoError(g.file_path(), object, "cannot write dataset");
+}
+
+template <class T>
+std::vector<T> read_dataset(const Group& g, const std::string& name, Dims* dims,
+                            const std::string& object) {
+  Handle dset(H5Dopen2(g.id(), name.c_str(), H5P_DEFAULT), close_dataset);
+  if (!dset.valid()) throw IoError(g.file_path(), object, "no such dataset");
+  Handle space(H5Dget_space(dset.id()), close_space);
+  const int rank = H5Sget_simple_extent_ndims(space.id());
+  std::vector<hsize_t> h(static_cast<std::size_t>(std::max(rank, 0)));
+  if (rank > 0) H5Sget_simple_extent_dims(space.id(), h.data(), nullptr);
+  Dims d(h.begin(), h.end());
+  std::vector<T> out(element_count(d));
+  if (!out.empty() &&
+      H5Dread(dset.id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+    throw IoError(g.file_path(), object, "cannot read dataset");
+  if (dims) *dims = std::move(d);
+  return out;
+}
+
+Handle create_attr(const Group& g, const std::string& name, hid_t type, const Dims& dims,
+                   const std::string& object) {
+  if (H5Aexists(g.id(), name.c_str()) > 0) H5Adelete(g.id(), name.c_str());
+  Handle space = simple_space(dims);
+  Handle a(H5Acreate2(g.id(), name.c_str(), type, space.id(), H5P_DEFAULT, H5P_DEFAULT),
+           close_attr);
+  if (!a.valid()) throw IoError(g.file_path(), object, "cannot create attribute");
+  return a;
+}
+
+Handle open_attr(const Group& g, const std::string& name, const std::string& object) {
+  Handle a(H5Aopen(g.id(), name.c_str(), H5P_DEFAULT), close_attr);
+  if (!a.valid()) throw IoError(g.file_path(), object, "no such attribute");
+  return a;
+}
+
+template <class T>
+T read_scalar_attr(const Group& g, const std::string& name, const std::string& object) {
+  Handle a = open_attr(g, name, object);
+  T v{};
+  if (H5Aread(a.id(), native_type<T>(), &v) < 0)
+    throw IoError(g.file_path(), object, "cannot read attribute");
+  return v;
+}
+
+}  // namespace
+
+Handle& Handle::operator=(Handle&& o) noexcept {
+  if (this != &o) {
+    reset();
+    id_ = o.id_;
+    close_ = o.close_;
+    o.id_ = -1;
+  }
+  return *this;
+}
+
+void Handle::reset() {
+  if (id_ >= 0 && close_) close_(id_);
+  id_ = -1;
+}
+
+std::string Group::object(const std::string& name) const {
+  if (path_.empty() || path_ == "/") return "/" + name;
+  return path_ + "/" + name;
+}
+
+Group Group::require_group(const std::string& name) const {
+  if (exists(name)) return open_group(name);
+  Handle lcpl(H5Pcreate(H5P_LINK_CREATE), close_plist);
+  H5Pset_create_intermediate_group(lcpl.id(), 1);
+  Handle g(H5Gcreate2(h_.id(), name.c_str(), lcpl.id(), H5P_DEFAULT, H5P_DEFAULT), close_group);
+  if (!g.valid()) throw IoError(file_, object(name), "cannot create group");
+  return Group(std::move(g), file_, object(name));
+}
+
+Group Group::open_group(const std::string& name) const {
+  Handle g(H5Gopen2(h_.id(), name.c_str(), H5P_DEFAULT), close_group);
+  if (!g.valid()) throw IoError(file_, object(name), "no such group");
+  return Group(std::move(g), file_, object(name));
+}
+
+bool Group::exists(const std::string& name) const {
+  // H5Lexists needs each intermediate link to exist, so walk the path.
+  std::string partial;
+  std::size_t start = 0;
+  while (start <= name.size()) {
+    const auto slash = name.find('/', start);
+    partial = name.substr(0, slash == std::string::npos ? name.size() : slash);
+    if (H5Lexists(h_.id(), partial.c_str(), H5P_DEFAULT) <= 0) return false;
+    if (slash == std::string::npos) break;
+    start = slash + 1;
+  }
+  return true;
+}
+
+std::vector<std::string> Group::children() const {
+  std::vector<std::string> names;
+  H5Literate(
+      h_.id(), H5_INDEX_NAME, H5_ITER_INC, nullptr,
+      [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
+        static_cast<std::vector<std::string>*>(data)->emplace_back(name);
+        return 0;
+      },
+      &names);
+  return names;
+}
+
+void Group::write(const std::string& name, std::span<const double> data, const Dims& dims) const {
+  write_dataset<double>(*this, name, data, dims, object(name));
+}
+void Group::write(const std::string& name, std::span<const std::int64_t> data,
+                  const Dims& dims) const {
+  write_dataset<std::int64_t>(*this, name, data, dims, object(name));
+}
+void Group::write(const std::string& name, std::span<const std::int32_t> data,
+                  const Dims& dims) const {
+  write_dataset<std::int32_t>(*this, name, data, dims, object(name));
+}
+
+std::vector<double> Group::read_double(const std::string& name, Dims* dims) const {
+  return read_dataset<double>(*this, name, dims, object(name));
+}
+std::vector<std::int64_t> Group::read_int64(const std::string& name, Dims* dims) const {
+  return read_dataset<std::int64_t>(*this, name, dims, object(name));
+}
+
+Dims Group::shape(const std::string& name) const {
+  Handle dset(H5Dopen2(h_.id(), name.c_str(), H5P_DEFAULT), close_dataset);
+  if (!dset.valid()) throw IoError(file_, object(name), "no such dataset");
+  Handle space(H5Dget_space(dset.id()), close_space);
+  const int rank = H5Sget_simple_extent_ndims(space.id());
+  std::vector<hsize_t> h(static_cast<std::size_t>(std::max(rank, 0)));
+  if (rank > 0) H5Sget_simple_extent_dims(space.id(), h.data(), nullptr);
+  return Dims(h.begin(), h.end());
+}
+
+void Group::set_attr(const std::string& name, double v) const {
+  Handle a = create_attr(*this, name, H5T_NATIVE_DOUBLE, {}, object(name));
+  H5Awrite(a.id(), H5T_NATIVE_DOUBLE, &v);
+}
+void Group::set_attr(const std::string& name, std::int64_t v) const {
+  Handle a = create_attr(*this, name, H5T_NATIVE_INT64, {}, object(name));
+  H5Awrite(a.id(), H5T_NATIVE_INT64, &v);
+}
+void Group::set_attr(const std::string& name, std::span<const double> v) const {
+  Handle a = create_attr(*this, name, H5T_NATIVE_DOUBLE, Dims{v.size()}, object(name));
+  H5Awrite(a.id(), H5T_NATIVE_DOUBLE, v.data());
+}
+void Group::set_attr(const std::string& name, const std::string& v) const {
+  // Variable-length UTF-8 strings: what h5py and other tools read as str.
+  Handle type(H5Tcopy(H5T_C_S1), close_type);
+  H5Tset_size(type.id(), H5T_VARIABLE);
+  H5Tset_cset(type.id(), H5T_CSET_UTF8);
+  Handle a = create_attr(*this, name, type.id(), {}, object(name));
+  const char* p = v.c_str();
+  if (H5Awrite(a.id(), type.id(), &p) < 0) throw IoError(file_, object(name), "cannot write");
+}
+
+bool Group::has_attr(const std::string& name) const {
+  return H5Aexists(h_.id(), name.c_str()) > 0;
+}
+double Group::attr_double(const std::string& name) const {
+  return read_scalar_attr<double>(*this, name, object(name));
+}
+std::int64_t Group::attr_int64(const std::string& name) const {
+  return read_scalar_attr<std::int64_t>(*this, name, object(name));
+}
+std::vector<double> Group::attr_doubles(const std::string& name) const {
+  Handle a = open_attr(*this, name, object(name));
+  Handle space(H5Aget_space(a.id()), close_space);
+  std::vector<double> v(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space.id())));
+  if (H5Aread(a.id(), H5T_NATIVE_DOUBLE, v.data()) < 0)
+    throw IoError(file_, object(name), "cannot read attribute");
+  return v;
+}
+std::string Group::attr_string(const std::string& name) const {
+  Handle a = open_attr(*this, name, object(name));
+  Handle ftype(H5Aget_type(a.id()), close_type);
+  if (H5Tget_class(ftype.id()) != H5T_STRING)
+    throw IoError(file_, object(name), "attribute is not a string");
+  if (H5Tis_variable_str(ftype.id()) > 0) {
+    Handle mtype(H5Tcopy(H5T_C_S1), close_type);
+    H5Tset_size(mtype.id(), H5T_VARIABLE);
+    H5Tset_cset(mtype.id(), H5Tget_cset(ftype.id()));
+    char* p = nullptr;
+    if (H5Aread(a.id(), mtype.id(), &p) < 0) throw IoError(file_, object(name), "cannot read");
+    std::string s = p ? p : "";
+    H5free_memory(p);
+    return s;
+  }
+  const std::size_t n = H5Tget_size(ftype.id());
+  std::string s(n, '\0');
+  H5Aread(a.id(), ftype.id(), s.data());
+  if (auto z = s.find('\0'); z != std::string::npos) s.resize(z);
+  return s;
+}
+
+File::File(const std::string& path, Mode mode) : path_(path) {
+  hid_t id = -1;
+  switch (mode) {
+    case Mode::create_truncate: id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT); break;
+    case Mode::create_exclusive: id = H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT); break;
+    case Mode::read_only: id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT); break;
+    case Mode::read_write: id = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT); break;
+  }
+  if (id < 0) {
+    const bool creating = mode == Mode::create_truncate || mode == Mode::create_exclusive;
+    throw IoError(path, "", creating ? "cannot create HDF5 file" : "cannot open as an HDF5 file");
+  }
+  h_ = Handle(id, close_file);
+}
+
+Group File::root() const {
+  Handle g(H5Gopen2(h_.id(), "/", H5P_DEFAULT), close_group);
+  return Group(std::move(g), path_, "/");
+}
+
+void File::flush() const {
+  if (H5Fflush(h_.id(), H5F_SCOPE_GLOBAL) < 0) throw IoError(path_, "", "cannot flush");
+}
+
+}  // namespace sift::h5

@@ -1,0 +1,83 @@
+#include "sift/progress.hpp"
+
+#include <fmt/core.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+
+namespace sift {
+
+namespace {
+std::string format_seconds(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  if (s < 60) return fmt::format("{:.0f}s", s);
+  if (s < 3600) return fmt::format("{:.0f}m{:02.0f}s", std::floor(s / 60), std::fmod(s, 60));
+  return fmt::format("{:.0f}h{:02.0f}m", std::floor(s / 3600), std::fmod(s / 60, 60));
+}
+}  // namespace
+
+Progress::Style Progress::detect_style(bool quiet) {
+  if (quiet) return Style::quiet;
+  const char* ci = std::getenv("CI");
+  if (ci && *ci && std::string(ci) != "0" && std::string(ci) != "false") return Style::quiet;
+  return isatty(fileno(stderr)) ? Style::terminal : Style::plain;
+}
+
+Progress::Progress(Style style, std::FILE* out, double plain_interval_s)
+    : style_(style), out_(out), plain_interval_s_(plain_interval_s) {}
+
+Progress::~Progress() {
+  if (active_) finish();
+}
+
+void Progress::begin(const std::string& phase, double t_begin, double t_end,
+                     const std::string& unit) {
+  if (active_) finish();
+  phase_ = phase;
+  unit_ = unit;
+  t_begin_ = t_begin;
+  t_end_ = t_end;
+  start_ = last_print_ = clock::now();
+  active_ = true;
+}
+
+void Progress::update(double t) {
+  if (style_ == Style::quiet || !active_) return;
+  const auto now = clock::now();
+  const double since = std::chrono::duration<double>(now - last_print_).count();
+  const double interval = style_ == Style::terminal ? 0.25 : plain_interval_s_;
+  if (since < interval) return;
+  last_print_ = now;
+  print(t, false);
+}
+
+void Progress::finish() {
+  if (!active_) return;
+  if (style_ != Style::quiet) print(t_end_, true);
+  active_ = false;
+}
+
+void Progress::print(double t, bool final) {
+  const double elapsed = std::chrono::duration<double>(clock::now() - start_).count();
+  const double done = t - t_begin_;
+  const double total = t_end_ - t_begin_;
+  const double rate = elapsed > 0 ? done / elapsed : 0.0;
+  const double eta = rate > 0 ? (total - done) / rate : NAN;
+  const double percent = total > 0 ? 100.0 * done / total : 100.0;
+  std::string line;
+  if (final) {
+    line = fmt::format("{}: done, t = {:.4g}{} in {}", phase_, t, unit_, format_seconds(elapsed));
+  } else {
+    line = fmt::format("{}: t = {:.4g}/{:.4g}{} ({:.1f}%), {:.3g}{}/s, ETA {}", phase_, t,
+                       t_end_, unit_, percent, rate, unit_, format_seconds(eta));
+  }
+  if (style_ == Style::terminal) {
+    fmt::print(out_, "\r\033[K{}{}", line, final ? "\n" : "");
+  } else {
+    fmt::print(out_, "{}\n", line);
+  }
+  std::fflush(out_);
+}
+
+}  // namespace sift

@@ -1,0 +1,3 @@
+# Coarse-graining, fits, the case file and the pipeline: the only layer that sees both halves.
+sift_add_library(sift_coupling ${CMAKE_CURRENT_SOURCE_DIR} sift_dem sift_continuum sift_common
+  GSL::gsl tomlplusplus::tomlplusplus Eigen3::Eigen)

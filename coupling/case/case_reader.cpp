@@ -1,0 +1,371 @@
+#include "sift/coupling/case/case_reader.hpp"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "sift/coupling/case/case_schema.hpp"
+#include "sift/error.hpp"
+
+namespace sift::coupling {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string table_of(const std::string& key) {
+  const auto dot = key.rfind('.');
+  return dot == std::string::npos ? std::string() : key.substr(0, dot);
+}
+
+bool is_table_prefix(const std::string& path) {
+  for (const auto& s : case_schema())
+    if (s.key.size() > path.size() && s.key.compare(0, path.size(), path) == 0 &&
+        s.key[path.size()] == '.')
+      return true;
+  return false;
+}
+
+// One value to apply: from the file or from --set.
+struct Entry {
+  const KeySpec* spec;
+  const toml::node* node;
+  SourceRef src;
+};
+
+[[noreturn]] void unknown_key(const std::string& key, const SourceRef& src) {
+  const std::string near = nearest_key(key);
+  throw ConfigError(src.file, src.line, key, "", fmt::format("unknown key (did you mean '{}'?)", near),
+                    "the keys listed by `sift check --keys`");
+}
+
+// Walks the parsed file, rejecting keys the schema does not know, and collects the known ones.
+void collect(const toml::table& table, const std::string& prefix, const std::string& file,
+             std::map<std::string, Entry>& out) {
+  for (const auto& [k, node] : table) {
+    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    const SourceRef src{file, static_cast<int>(node.source().begin.line)};
+    if (const KeySpec* spec = find_key(key)) {
+      out[key] = Entry{spec, &node, src};
+    } else if (node.is_table() && is_table_prefix(key)) {
+      collect(*node.as_table(), key, file, out);
+    } else if (is_table_prefix(key)) {
+      throw ConfigError(file, src.line, key, node_text(node), "expected a table of keys",
+                        fmt::format("[{}] with keys such as '{}'", key, nearest_key(key + ".")));
+    } else {
+      unknown_key(key, src);
+    }
+  }
+}
+
+// `--set key=value`: the value is TOML; a bare word that is not valid TOML is taken as a string.
+struct Override {
+  std::string key;
+  std::shared_ptr<toml::table> holder;
+  const toml::node* node = nullptr;
+};
+
+Override parse_override(const std::string& arg) {
+  const auto eq = arg.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError("--set", 0, arg, "", "expected key=value", "--set dotted.key=value");
+  Override o;
+  o.key = arg.substr(0, eq);
+  const std::string value = arg.substr(eq + 1);
+  try {
+    o.holder = std::make_shared<toml::table>(toml::parse("v = " + value));
+  } catch (const toml::parse_error&) {
+    o.holder = std::make_shared<toml::table>();
+    o.holder->insert("v", value);
+  }
+  o.node = o.holder->get("v");
+  if (!o.node) throw ConfigError("--set", 0, o.key, value, "cannot read the value", "a TOML value");
+  return o;
+}
+
+struct ProfileSpec {
+  Dim value_dim;
+  double lo, hi;  // allowed values
+};
+
+continuum::Profile read_profile_file(const Case& c, const std::string& key, const std::string& rel,
+                                     const SourceRef& src, ProfileSpec spec) {
+  fs::path p(rel);
+  if (p.is_relative() && !c.path.empty()) p = fs::path(c.path).parent_path() / p;
+  std::ifstream in(p);
+  if (!in)
+    throw ConfigError(src.file, src.line, key, "\"" + rel + "\"", "file not found",
+                      fmt::format("an existing file (looked for {})", p.string()));
+  continuum::Profile prof;
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line.resize(hash);
+    std::istringstream ls(line);
+    double z, v;
+    if (!(ls >> z)) continue;  // blank or comment line
+    std::string rest;
+    if (!(ls >> v) || (ls >> rest))
+      throw ConfigError(p.string(), n, "", "", "expected two numbers per line (z value)", "");
+    if (!(v >= spec.lo && v <= spec.hi))
+      throw ConfigError(p.string(), n, "", fmt::format("{}", v), "profile value out of range",
+                        fmt::format("[{}, {}]", spec.lo, spec.hi));
+    z = c.units.to_scaled(z, Dim::length);
+    if (!prof.z.empty() && !(z > prof.z.back()))
+      throw ConfigError(p.string(), n, "", fmt::format("{}", z), "z not strictly ascending", "");
+    prof.z.push_back(z);
+    prof.value.push_back(c.units.to_scaled(v, spec.value_dim));
+  }
+  if (prof.z.size() < 2)
+    throw ConfigError(p.string(), 0, "", "", "a profile needs at least two points", "");
+  return prof;
+}
+
+struct Checker {
+  const Case& c;
+  const std::map<std::string, SourceRef>& where;
+
+  [[noreturn]] void fail(const std::string& key, const std::string& problem,
+                         const std::string& allowed) const {
+    SourceRef src;
+    if (auto it = where.find(key); it != where.end()) src = it->second;
+    else src = SourceRef{c.path, 0};
+    const KeySpec* spec = find_key(key);
+    throw ConfigError(src.file, src.line, key, spec ? spec->get(c) : "", problem, allowed);
+  }
+};
+
+void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where) {
+  const Checker check{c, where};
+  auto& d = c.dem;
+  const double eps = 1e-9;
+
+  if (c.is_given("dem.units.d_s") || c.is_given("dem.units.density") ||
+      c.is_given("dem.units.gravity")) {
+    for (const char* k : {"dem.units.d_s", "dem.units.density", "dem.units.gravity"})
+      if (!c.is_given(k))
+        throw ConfigError(c.path, 0, k, "", "[dem.units] needs d_s, density and gravity together",
+                          "all three keys, or none for a scaled case");
+  }
+
+  if (!c.is_given("dem.n_large"))
+    d.n_large = static_cast<int>(std::lround(d.n_small / std::pow(d.size_ratio, 3)));
+  if (d.n_small + d.n_large < 1) check.fail("dem.n_small", "no flowing particles", ">= 1 in all");
+
+  if (!c.time_step_rule.empty()) d.time_step = d.contact_time / std::stod(c.time_step_rule.substr(3));
+  if (d.time_step > d.contact_time / 10 * (1 + eps) && !d.allow_large_time_step)
+    check.fail("dem.time_step", fmt::format("larger than contact_time/10 = {}",
+                                            c.units.to_user(d.contact_time / 10, Dim::time)),
+               "<= contact_time/10, or set dem.allow_large_time_step = true");
+  if (d.time_step > d.contact_time && d.allow_large_time_step)
+    check.fail("dem.time_step", "larger than the contact time itself", "< contact_time");
+  for (const char* k : {"dem.length", "dem.width"}) {
+    const double v = std::string(k) == "dem.length" ? d.length : d.width;
+    // Each pair must interact through one periodic image only.
+    const double min_side = 2 * (d.size_ratio + d.skin);
+    if (v < min_side)
+      check.fail(k, "box too small for the periodic neighbour search",
+                 fmt::format(">= 2 (d_l + skin) = {}", c.units.to_user(min_side, Dim::length)));
+  }
+
+  // Coarse-graining windows follow t_end unless given.
+  auto& cg = c.cg;
+  if (!c.is_given("cg.steady_window")) {
+    cg.steady_t0 = d.t_end / 2;
+    cg.steady_t1 = d.t_end;
+  }
+  if (!c.is_given("cg.windows.length")) cg.windows.length = d.t_end / 20;
+  if (!c.is_given("cg.windows.stop")) cg.windows.stop = d.t_end - cg.windows.length;
+  if (cg.steady_t1 > d.t_end * (1 + eps))
+    check.fail("cg.steady_window", "ends after dem.t_end", "t1 <= dem.t_end");
+  if (cg.windows.stop < cg.windows.start)
+    check.fail("cg.windows.stop", "before cg.windows.start", ">= cg.windows.start");
+  if (cg.windows.stop + cg.windows.length > d.t_end * (1 + eps))
+    check.fail("cg.windows.stop", "the last window ends after dem.t_end",
+               "stop + length <= dem.t_end");
+  if (cg.dz > cg.width) check.fail("cg.dz", "coarser than the kernel width", "<= cg.width");
+  if (cg.sample_interval < d.time_step * (1 - eps))
+    check.fail("cg.sample_interval", "shorter than the time step", ">= dem.time_step");
+  if (cg.sample_interval > cg.windows.length * (1 + eps))
+    check.fail("cg.sample_interval", "longer than a transient window", "<= cg.windows.length");
+
+  auto& o = c.output;
+  if (o.frames_interval > 0 && o.frames_interval < d.time_step * (1 - eps))
+    check.fail("output.frames_interval", "shorter than the time step", "0, or >= dem.time_step");
+  if (o.contacts && o.frames_interval == 0)
+    check.fail("output.contacts", "contacts are stored with frames, and frames are off",
+               "set output.frames_interval > 0");
+
+  auto& p = c.pde;
+  if (!p.output_times.empty() && p.output_times.back() > p.t_end * (1 + eps))
+    check.fail("pde.output_times", "a time after pde.t_end", "every time <= pde.t_end");
+  const bool profile = p.initial.kind == continuum::InitialKind::profile;
+  if (profile && c.pde_initial_file.empty())
+    check.fail("pde.initial.kind", "a profile needs pde.initial.file", "set pde.initial.file");
+  if (!profile && !c.pde_initial_file.empty())
+    check.fail("pde.initial.file", "only read when pde.initial.kind = \"profile\"",
+               "remove it, or set kind = \"profile\"");
+  auto src_of = [&](const std::string& k) {
+    auto it = where.find(k);
+    return it == where.end() ? SourceRef{c.path, 0} : it->second;
+  };
+  if (profile)
+    p.initial.profile = read_profile_file(c, "pde.initial.file", c.pde_initial_file,
+                                          src_of("pde.initial.file"), {Dim::none, 0.0, 1.0});
+  if (!c.pde_q_file.empty())
+    p.q_profile = read_profile_file(c, "pde.q_file", c.pde_q_file, src_of("pde.q_file"),
+                                    {Dim::velocity, 0.0, 1e300});
+  if (!c.pde_D_file.empty())
+    p.D_profile = read_profile_file(c, "pde.diffusivity_file", c.pde_D_file,
+                                    src_of("pde.diffusivity_file"), {Dim::diffusivity, 0.0, 1e300});
+  for (const auto* prof : {&p.initial.profile, &p.q_profile, &p.D_profile}) {
+    if (prof->empty()) continue;
+    if (prof->z.front() > eps * p.h || prof->z.back() < p.h * (1 - eps))
+      check.fail(prof == &p.initial.profile ? "pde.initial.file"
+                 : prof == &p.q_profile     ? "pde.q_file"
+                                            : "pde.diffusivity_file",
+                 "profile does not cover [0, pde.depth]", "z from 0 to depth");
+  }
+}
+
+Case read(const toml::table& root, const std::string& name, const std::vector<std::string>& overrides) {
+  Case c;
+  c.path = name;
+  c.time_step_rule = "tc/50";
+
+  std::map<std::string, Entry> entries;
+  collect(root, "", name, entries);
+
+  std::vector<Override> sets;
+  for (const auto& arg : overrides) {
+    Override o = parse_override(arg);
+    if (!find_key(o.key)) unknown_key(o.key, SourceRef{"--set", 0});
+    sets.push_back(std::move(o));
+  }
+
+  std::map<std::string, SourceRef> where;
+  auto apply = [&](bool units_pass) {
+    for (const auto& spec : case_schema()) {
+      const bool is_units = spec.key.rfind("dem.units.", 0) == 0;
+      if (is_units != units_pass) continue;
+      if (auto it = entries.find(spec.key); it != entries.end()) {
+        spec.set(c, *it->second.node, it->second.src);
+        c.given.insert(spec.key);
+        where[spec.key] = it->second.src;
+      }
+      for (const auto& o : sets) {
+        if (o.key != spec.key) continue;
+        spec.set(c, *o.node, SourceRef{"--set", 0});
+        c.given.insert(spec.key);
+        where[spec.key] = SourceRef{"--set", 0};
+      }
+    }
+    if (units_pass)
+      c.units.si = c.is_given("dem.units.d_s") || c.is_given("dem.units.density") ||
+                   c.is_given("dem.units.gravity");
+  };
+  apply(true);
+  apply(false);
+  resolve_and_check(c, where);
+  return c;
+}
+
+}  // namespace
+
+Case read_case_text(const std::string& text, const std::string& name,
+                    const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    throw ConfigError(name, static_cast<int>(e.source().begin.line), "", "",
+                      fmt::format("invalid TOML: {}", e.description()), "");
+  }
+  return read(root, name, overrides);
+}
+
+Case read_case(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path, 0, "", "", "cannot open the case file", "a readable TOML file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return read_case_text(ss.str(), path, overrides);
+}
+
+std::string format_case(const Case& c) {
+  std::string out;
+  std::string table = "\x01";
+  for (const auto& spec : case_schema()) {
+    if (spec.key.rfind("dem.units.", 0) == 0 && !c.units.si) continue;
+    const std::string t = table_of(spec.key);
+    if (t != table) {
+      out += fmt::format("{}[{}]\n", out.empty() ? "" : "\n", t);
+      table = t;
+    }
+    const std::string value = spec.get(c);
+    if (spec.type == "string" && value == "\"\"") continue;  // unset optional file
+    out += fmt::format("{} = {}\n", spec.key.substr(t.size() + 1), value);
+  }
+  return out;
+}
+
+std::string case_reference_markdown() {
+  std::string out = "| key | type | default | unit | allowed | meaning |\n|---|---|---|---|---|---|\n";
+  Case defaults;
+  defaults.time_step_rule = "tc/50";
+  for (const auto& spec : case_schema()) {
+    std::string def = spec.default_override.empty() ? spec.get(defaults) : spec.default_override;
+    if (spec.key == "cg.steady_window") def = "[t_end/2, t_end]";
+    if (spec.key == "cg.windows.length") def = "t_end/20";
+    if (spec.key == "cg.windows.stop") def = "t_end - length";
+    if (spec.key.rfind("dem.units.", 0) == 0) def = "absent (scaled case)";
+    if (def == "\"\"") def = "none";
+    auto esc = [](std::string s) {
+      std::string r;
+      for (char ch : s) r += ch == '|' ? std::string("\\|") : std::string(1, ch);
+      return r;
+    };
+    out += fmt::format("| `{}` | {} | `{}` | {} | {} | {} |\n", spec.key, spec.type, esc(def),
+                       spec.unit, esc(spec.allowed), esc(spec.doc));
+  }
+  return out;
+}
+
+std::string nearest_key(const std::string& key) {
+  std::string best;
+  std::size_t best_d = std::string::npos;
+  for (const auto& s : case_schema()) {
+    // Compare both the full dotted name and, within the same table, the last part.
+    std::size_t d = edit_distance(key, s.key);
+    if (table_of(key) == table_of(s.key))
+      d = std::min(d, edit_distance(key.substr(key.rfind('.') + 1), s.key.substr(s.key.rfind('.') + 1)));
+    if (d < best_d) {
+      best_d = d;
+      best = s.key;
+    }
+  }
+  return best;
+}
+
+}  // namespace sift::coupling

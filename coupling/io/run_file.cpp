@@ -1,0 +1,57 @@
+#include "sift/coupling/io/run_file.hpp"
+
+#include <ctime>
+#include <filesystem>
+
+#include "sift/coupling/case/case_reader.hpp"
+#include "sift/error.hpp"
+#include "sift/version.hpp"
+
+namespace sift::coupling {
+
+namespace fs = std::filesystem;
+
+std::string utc_timestamp() {
+  std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+RunFile::RunFile(std::string path, bool force, bool resume)
+    : path_(std::move(path)), partial_(path_ + ".partial") {
+  if (fs::exists(path_) && !force)
+    throw IoError(path_, "", "exists; pass --force to overwrite it");
+  if (resume && fs::exists(partial_)) {
+    file_ = std::make_unique<h5::File>(partial_, h5::File::Mode::read_write);
+    resumed_ = true;
+  } else {
+    file_ = std::make_unique<h5::File>(partial_, h5::File::Mode::create_truncate);
+  }
+}
+
+void RunFile::write_header(const Case& c) {
+  const h5::Group r = root();
+  r.set_attr("sift_version", sift::version);
+  r.set_attr("git_commit", sift::git_commit);
+  r.set_attr("case_toml", format_case(c));
+  r.set_attr("created", utc_timestamp());
+  r.set_attr("units", c.units.si ? "SI" : "scaled");
+  // Scale factors from scaled to output units (1 for a scaled case).
+  r.set_attr("length_scale", c.units.length());
+  r.set_attr("time_scale", c.units.time());
+  r.set_attr("mass_scale", c.units.mass());
+}
+
+void RunFile::commit() {
+  file_->flush();
+  file_->close();
+  std::error_code ec;
+  fs::rename(partial_, path_, ec);
+  if (ec) throw IoError(partial_, "", "cannot rename to " + path_ + ": " + ec.message());
+  committed_ = true;
+}
+
+}  // namespace sift::coupling

@@ -1,0 +1,36 @@
+#include <fmt/core.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "sift/coupling/jobs.hpp"
+
+namespace sift::coupling {
+
+std::string case_summary(const Case& c) {
+  const auto& d = c.dem;
+  std::string s;
+  if (c.units.si) {
+    s += fmt::format("# SI case: length scale d_s = {} m, time scale sqrt(d_s/g) = {:.6g} s, "
+                     "mass scale {:.6g} kg\n",
+                     c.units.length(), c.units.time(), c.units.mass());
+  } else {
+    s += "# scaled case: lengths in d_s, times in sqrt(d_s/g), masses in small-particle mass\n";
+  }
+  const double steps = std::ceil(d.t_end / d.time_step);
+  const double lnr = std::log(d.restitution);
+  const double kn = 0.5 * (std::numbers::pi * std::numbers::pi + lnr * lnr) /
+                    (d.contact_time * d.contact_time);  // small-small: reduced mass 1/2
+  s += fmt::format("# dem: {} small + {} large flowing, dt = t_c/{:.4g} = {:.4g} (scaled), "
+                   "{:.4g} steps, k_n(small-small) = {:.4g}\n",
+                   d.n_small, d.n_large, d.contact_time / d.time_step, d.time_step, steps, kn);
+  // Rough cost: the engine's measured throughput is about 1e7 particle-steps/s per core
+  // (docs/performance.md); the base adds about one particle per flowing-layer area.
+  const double base = d.length * d.width * 1.0;
+  const double particle_steps = (d.n_small + d.n_large + base) * steps;
+  const double seconds = particle_steps / (1.0e7 * std::max(1, d.threads) * 0.9);
+  s += fmt::format("# estimated DEM wall time: {:.3g} s on {} thread(s)\n", seconds, d.threads);
+  return s;
+}
+
+}  // namespace sift::coupling

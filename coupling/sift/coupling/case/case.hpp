@@ -1,0 +1,71 @@
+#pragma once
+// A resolved case (DESIGN §6): plain structs, read and validated once by case_reader, then passed
+// by const reference. All values are held in scaled units (d_s, sqrt(d_s/g), small-particle
+// mass); an SI case converts once on reading and Units converts back for output.
+#include <cmath>
+#include <numbers>
+#include <set>
+#include <string>
+
+#include "sift/continuum/pde_params.hpp"
+#include "sift/coupling/cg_params.hpp"
+#include "sift/dem/dem_params.hpp"
+
+namespace sift::coupling {
+
+// Physical dimension of a case key, for SI <-> scaled conversion.
+enum class Dim { none, length, time, velocity, diffusivity };
+
+struct Units {
+  bool si = false;          // [dem.units] present: inputs and outputs in SI
+  double d_s = 1.0;         // small diameter [m]
+  double density = 1.0;     // particle density [kg/m^3]
+  double gravity = 1.0;     // |g| [m/s^2]
+
+  double length() const { return si ? d_s : 1.0; }
+  double time() const { return si ? std::sqrt(d_s / gravity) : 1.0; }
+  double mass() const { return si ? density * std::numbers::pi * d_s * d_s * d_s / 6.0 : 1.0; }
+  double scale(Dim d) const {
+    switch (d) {
+      case Dim::none: return 1.0;
+      case Dim::length: return length();
+      case Dim::time: return time();
+      case Dim::velocity: return length() / time();
+      case Dim::diffusivity: return length() * length() / time();
+    }
+    return 1.0;
+  }
+  // user value -> scaled, and back
+  double to_scaled(double v, Dim d) const { return v / scale(d); }
+  double to_user(double v, Dim d) const { return v * scale(d); }
+};
+
+struct OutputParams {
+  double frames_interval = 0.0;      // simulated time between particle snapshots; 0 = none
+  bool contacts = false;             // store contacts with each frame
+  double checkpoint_interval = 600;  // wall seconds between checkpoints
+};
+
+// Tolerances of the PDE-versus-DEM verdict (DESIGN §4, §8 /compare).
+struct VerifyParams {
+  double l1_max = 0.15;        // largest allowed window-mean L1 distance of phi_l profiles
+  double com_max = 0.1;        // largest allowed centre-of-mass difference, in units of h
+  bool require_rise = true;    // large particles must rise (w_l - w > 0 on average)
+};
+
+struct Case {
+  std::string path;            // the case file ("" for a string); relative files resolve from it
+  std::string time_step_rule;  // "tc/50" when dem.time_step was given as a rule, else ""
+  Units units;
+  dem::DemParams dem;
+  CgParams cg;
+  continuum::PdeParams pde;
+  OutputParams output;
+  VerifyParams verify;
+  std::string pde_q_file, pde_D_file, pde_initial_file;  // profile files, as given
+  std::set<std::string> given;  // dotted keys set by the file or --set (the rest are defaults)
+
+  bool is_given(const std::string& key) const { return given.count(key) > 0; }
+};
+
+}  // namespace sift::coupling

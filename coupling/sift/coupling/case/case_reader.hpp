@@ -1,0 +1,27 @@
+#pragma once
+// Reading a case: TOML file + `--set key=value` overrides -> a validated, resolved Case.
+// Every problem is a sift::ConfigError naming file:line, the key, the value and what is allowed.
+#include <string>
+#include <vector>
+
+#include "sift/coupling/case/case.hpp"
+
+namespace sift::coupling {
+
+// overrides are "dotted.key=value" strings; the value is read as TOML (so `--set cg.kernel=gauss`
+// and `--set cg.kernel="gauss"` both work) and validated like the file's.
+Case read_case(const std::string& path, const std::vector<std::string>& overrides = {});
+Case read_case_text(const std::string& text, const std::string& name,
+                    const std::vector<std::string>& overrides = {});
+
+// The resolved case as TOML (every key, defaults included, in user units): what `sift check`
+// prints and what run files store as case_toml. Reading it back gives the same case.
+std::string format_case(const Case& c);
+
+// The case-file reference (every key, type, default, unit, allowed values) as a Markdown table.
+std::string case_reference_markdown();
+
+// The schema key closest to `key` (edit distance), for "did you mean" hints.
+std::string nearest_key(const std::string& key);
+
+}  // namespace sift::coupling

@@ -1,0 +1,43 @@
+#pragma once
+// A run file (DESIGN §8) that is never half-written under its final name: it is built as
+// NAME.h5.partial, flushed at checkpoints (so an interrupted run leaves a readable file holding
+// everything up to its last flush) and renamed to NAME.h5 only by commit().
+#include <memory>
+#include <string>
+
+#include "sift/coupling/case/case.hpp"
+#include "sift/h5/h5.hpp"
+
+namespace sift::coupling {
+
+class RunFile {
+ public:
+  // Refuses (IoError) to replace an existing `path` unless `force`. With `resume`, reopens an
+  // existing NAME.h5.partial instead of starting a new one.
+  RunFile(std::string path, bool force, bool resume = false);
+  RunFile(const RunFile&) = delete;
+  RunFile& operator=(const RunFile&) = delete;
+
+  // Root attributes: sift_version, git_commit, case_toml (the resolved case), created, and the
+  // unit scale factors of an SI case.
+  void write_header(const Case& c);
+  h5::Group root() const { return file_->root(); }
+  void flush() const { file_->flush(); }
+  // Flushes, closes and renames NAME.h5.partial to NAME.h5.
+  void commit();
+
+  const std::string& path() const { return path_; }
+  const std::string& partial_path() const { return partial_; }
+  bool resumed() const { return resumed_; }
+
+ private:
+  std::string path_, partial_;
+  std::unique_ptr<h5::File> file_;
+  bool committed_ = false;
+  bool resumed_ = false;
+};
+
+// Current UTC time as ISO 8601, for the `created` attribute.
+std::string utc_timestamp();
+
+}  // namespace sift::coupling

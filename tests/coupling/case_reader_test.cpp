@@ -1,0 +1,104 @@
+// The case reader: defaults, SI conversion, overrides, derived values and the round trip.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "sift/coupling/case/case_reader.hpp"
+#include "sift/coupling/case/case_schema.hpp"
+#include "sift/error.hpp"
+
+using sift::ConfigError;
+using sift::coupling::format_case;
+using sift::coupling::read_case;
+using sift::coupling::read_case_text;
+
+TEST_CASE("an empty case takes every documented default", "[case]") {
+  const auto c = read_case_text("", "empty.toml");
+  CHECK(c.dem.angle_deg == 25.0);
+  CHECK(c.dem.time_step == Approx(c.dem.contact_time / 50).epsilon(1e-15));
+  // equal volumes: n_large = n_small / ratio^3
+  CHECK(c.dem.n_large == static_cast<int>(std::lround(c.dem.n_small / std::pow(1.5, 3))));
+  CHECK(c.cg.steady_t1 == c.dem.t_end);
+  CHECK(c.cg.windows.stop + c.cg.windows.length == Approx(c.dem.t_end));
+  CHECK_FALSE(c.units.si);
+  for (const auto& spec : sift::coupling::case_schema()) {
+    INFO(spec.key);
+    CHECK_FALSE(spec.doc.empty());
+    CHECK_FALSE(spec.allowed.empty());
+  }
+}
+
+TEST_CASE("the SI paper case converts to the paper's scaled values", "[case]") {
+  const auto c = read_case(std::string(SIFT_SOURCE_DIR) + "/cases/paper-r1.5.toml");
+  REQUIRE(c.units.si);
+  // t_c = 0.005 sqrt(d_s/g) exactly as the paper states it; box 83.3 x 5 d_s.
+  CHECK(c.dem.contact_time == Approx(0.005).epsilon(1e-6));
+  CHECK(c.dem.time_step == Approx(1e-4).epsilon(1e-6));
+  CHECK(c.dem.length == Approx(83.3).epsilon(1e-12));
+  CHECK(c.dem.width == Approx(5.0).epsilon(1e-12));
+  CHECK(c.dem.t_end == Approx(100.0 / std::sqrt(0.0006 / 9.81)).epsilon(1e-12));
+  CHECK(c.cg.width == Approx(1.0).epsilon(1e-12));
+  CHECK(c.dem.n_small == 5000);
+  CHECK(c.dem.n_large == 1481);
+}
+
+TEST_CASE("resolved case text reads back to the same case", "[case]") {
+  for (const char* name : {"paper-r1.5.toml", "pde-inverse.toml", "pde-profile.toml"}) {
+    INFO(name);
+    const auto path = std::string(SIFT_SOURCE_DIR) + "/cases/" + name;
+    const auto a = read_case(path);
+    // Profile files resolve relative to the case file, so read back under the same name.
+    const auto b = read_case_text(format_case(a), path);
+    CHECK(format_case(b) == format_case(a));
+    CHECK(b.dem.contact_time == a.dem.contact_time);
+    CHECK(b.pde.initial.profile.value == a.pde.initial.profile.value);
+  }
+}
+
+TEST_CASE("--set overrides are validated like the file", "[case]") {
+  const auto c = read_case_text("[dem]\nangle = 20.0\n", "a.toml",
+                                {"dem.angle=30", "cg.kernel=gauss", "pde.output_times=[0.1, 0.2]"});
+  CHECK(c.dem.angle_deg == 30.0);
+  CHECK(c.cg.kernel == sift::coupling::KernelKind::gauss);
+  CHECK(c.pde.output_times == std::vector<double>{0.1, 0.2});
+  CHECK_THROWS_AS(read_case_text("", "a.toml", {"dem.angle=95"}), ConfigError);
+  CHECK_THROWS_AS(read_case_text("", "a.toml", {"cg.kernal=gauss"}), ConfigError);
+  CHECK_THROWS_AS(read_case_text("", "a.toml", {"dem.angle"}), ConfigError);
+  try {
+    read_case_text("", "a.toml", {"cg.kernel=gaus"});
+    FAIL("an unknown kernel must be refused");
+  } catch (const ConfigError& e) {
+    CHECK(e.file() == "--set");
+    CHECK(e.key() == "cg.kernel");
+    CHECK(std::string(e.what()).find("\"gauss\"") != std::string::npos);
+  }
+}
+
+TEST_CASE("errors carry file, line, key and value", "[case]") {
+  try {
+    read_case_text("[dem]\nn_small = 10\n\n[cg]\nkernal = \"lucy\"\n", "x.toml");
+    FAIL("unknown key must be refused");
+  } catch (const ConfigError& e) {
+    CHECK(e.file() == "x.toml");
+    CHECK(e.line() == 5);
+    CHECK(e.key() == "cg.kernal");
+    CHECK(std::string(e.what()).find("did you mean 'cg.kernel'") != std::string::npos);
+  }
+  try {
+    read_case_text("[dem]\ncontact_time = 0.005\ntime_step = 0.001\n", "y.toml");
+    FAIL("time_step > contact_time/10 must be refused");
+  } catch (const ConfigError& e) {
+    CHECK(e.line() == 3);
+    CHECK(e.key() == "dem.time_step");
+  }
+  // ... unless the case says so
+  const auto c = read_case_text(
+      "[dem]\ncontact_time = 0.005\ntime_step = 0.001\nallow_large_time_step = true\n", "y.toml");
+  CHECK(c.dem.time_step == 0.001);
+}
+
+TEST_CASE("nearest key suggestions", "[case]") {
+  CHECK(sift::coupling::nearest_key("dem.angel") == "dem.angle");
+  CHECK(sift::coupling::nearest_key("pde.diffusion") == "pde.diffusivity");
+  CHECK(sift::coupling::nearest_key("cg.widht") == "cg.width");
+}
