@@ -12,7 +12,4 @@ int run_cg_job(const std::string&, const std::vector<std::string>&, const JobOpt
 int run_sweep_job(const std::string&, int, char**) {
   throw ConfigError("", 0, "", "", "sift sweep: not available yet", "");
 }
-int run_pde_job(const Case&, const JobOptions&) {
-  throw ConfigError("", 0, "", "", "sift pde: not available yet", "");
-}
 }  // namespace sift::coupling

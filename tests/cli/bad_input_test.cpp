@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "cli/support/run_sift.hpp"
 
@@ -73,4 +74,19 @@ TEST_CASE("every subcommand has --help", "[cli]") {
     CHECK(r.status == 0);
     CHECK(r.output.find("Usage") != std::string::npos);
   }
+}
+
+TEST_CASE("the README's case-file reference is the one sift prints", "[cli]") {
+  std::ifstream in(fs::path(SIFT_SOURCE_DIR) / "README.md");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string readme = ss.str();
+  const std::string begin = "<!-- BEGIN case-reference -->\n", end = "<!-- END case-reference -->";
+  const auto b = readme.find(begin), e = readme.find(end);
+  REQUIRE(b != std::string::npos);
+  REQUIRE(e != std::string::npos);
+  const auto r = run_sift("check --keys");
+  REQUIRE(r.status == 0);
+  INFO("refresh it with scripts/update-readme-reference");
+  CHECK(readme.substr(b + begin.size(), e - b - begin.size()) == r.output);
 }

@@ -1,0 +1,25 @@
+#pragma once
+// Checkpoints: the complete DEM state plus the pipeline's own progress, in NAME.ckpt.h5, written
+// atomically (a temporary file renamed over the old checkpoint, so a crash while writing leaves
+// the previous checkpoint intact).
+#include <functional>
+#include <string>
+
+#include "sift/dem/state.hpp"
+#include "sift/h5/h5.hpp"
+
+namespace sift::coupling {
+
+std::string checkpoint_path(const std::string& run_file_path);
+
+// `extra` lets the caller add its own groups (e.g. coarse-graining accumulators) to the same
+// file before it is renamed into place.
+void write_checkpoint(const std::string& path, const dem::State& s, const std::string& case_toml,
+                      const std::function<void(const h5::Group&)>& extra = {});
+
+// Reads the DEM state; `extra` reads the caller's groups. Throws IoError if the file is missing
+// or incomplete.
+dem::State read_checkpoint(const std::string& path, std::string* case_toml = nullptr,
+                           const std::function<void(const h5::Group&)>& extra = {});
+
+}  // namespace sift::coupling
