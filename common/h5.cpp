@@ -261,12 +261,16 @@ std::string Group::attr_string(const std::string& name) const {
 }
 
 File::File(const std::string& path, Mode mode) : path_(path) {
+  // Closing the file closes every object still open in it, so close() really releases the file
+  // (and its lock) even while Group handles are alive; those then refer to nothing.
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), close_plist);
+  H5Pset_fclose_degree(fapl.id(), H5F_CLOSE_STRONG);
   hid_t id = -1;
   switch (mode) {
-    case Mode::create_truncate: id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT); break;
-    case Mode::create_exclusive: id = H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT); break;
-    case Mode::read_only: id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT); break;
-    case Mode::read_write: id = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT); break;
+    case Mode::create_truncate: id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id()); break;
+    case Mode::create_exclusive: id = H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl.id()); break;
+    case Mode::read_only: id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.id()); break;
+    case Mode::read_write: id = H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.id()); break;
   }
   if (id < 0) {
     const bool creating = mode == Mode::create_truncate || mode == Mode::create_exclusive;

@@ -393,6 +393,10 @@ std::vector<KeySpec> build_schema() {
   k.push_back(number("cg.sample_interval", Dim::time,
                      [](Case& c) -> double& { return c.cg.sample_interval; }, positive(),
                      "time between coarse-graining samples"));
+  k.push_back(integer<int>("cg.blocks", [](Case& c) -> int& { return c.cg.blocks; }, 2, 1000,
+                           "time blocks per window for the standard errors (block averaging)"));
+  k.push_back(integer<int>("cg.threads", [](Case& c) -> int& { return c.cg.threads; }, 1, 256,
+                           "threads of the coarse-graining of one sample"));
   k.push_back(steady_window_key());
   k.push_back(number("cg.windows.start", Dim::time,
                      [](Case& c) -> double& { return c.cg.windows.start; }, non_negative(),
@@ -428,14 +432,30 @@ std::vector<KeySpec> build_schema() {
   k.push_back(choice<Scheme>("pde.scheme", [](Case& c) -> Scheme& { return c.pde.scheme; },
                              {{"muscl", Scheme::godunov_muscl},
                               {"weno3", Scheme::godunov_weno3},
-                              {"first-order", Scheme::godunov_first_order}},
-                             "segregation flux: Godunov with MUSCL, WENO3 or no reconstruction"));
+                              {"first-order", Scheme::godunov_first_order},
+                              {"central", Scheme::central}},
+                             "segregation flux: Godunov with MUSCL, WENO3 or no reconstruction; "
+                             "central (unlimited, for smooth diffusive cases)"));
+  k.push_back(choice<continuum::Limiter>(
+      "pde.limiter", [](Case& c) -> continuum::Limiter& { return c.pde.limiter; },
+      {{"mc", continuum::Limiter::mc},
+       {"van-leer", continuum::Limiter::van_leer},
+       {"minmod", continuum::Limiter::minmod}},
+      "slope limiter of the MUSCL reconstruction"));
   k.push_back(choice<Integrator>("pde.integrator",
                                  [](Case& c) -> Integrator& { return c.pde.integrator; },
                                  {{"auto", Integrator::automatic},
                                   {"cvode", Integrator::cvode},
-                                  {"arkode", Integrator::arkode}},
-                                 "time integrator; auto picks by the cell Peclet number"));
+                                  {"arkode", Integrator::arkode},
+                                  {"erk", Integrator::erk}},
+                                 "time integrator: auto (cvode when the cell Peclet number "
+                                 "q dz / D <= pde.peclet_switch, arkode IMEX above, explicit SSP "
+                                 "Runge-Kutta when D = 0), or forced"));
+  k.push_back(number("pde.cfl", Dim::none, [](Case& c) -> double& { return c.pde.cfl; },
+                     open_closed(0, 1), "CFL number of the explicit (erk) integrator"));
+  k.push_back(number("pde.peclet_switch", Dim::none,
+                     [](Case& c) -> double& { return c.pde.peclet_switch; }, positive(),
+                     "cell Peclet number above which auto picks arkode over cvode"));
   k.push_back(number("pde.rtol", Dim::none, [](Case& c) -> double& { return c.pde.rtol; },
                      open(0, 1), "relative tolerance of the time integrator"));
   k.push_back(number("pde.atol", Dim::none, [](Case& c) -> double& { return c.pde.atol; },
@@ -473,6 +493,18 @@ std::vector<KeySpec> build_schema() {
   k.push_back(boolean("verify.require_rise",
                       [](Case& c) -> bool& { return c.verify.require_rise; },
                       "fail unless the large particles rise"));
+  k.push_back(number("verify.rise_max", Dim::none,
+                     [](Case& c) -> double& { return c.verify.rise_max; }, positive(),
+                     "largest relative error of the PDE's rise of the large centre of mass "
+                     "(from t_e to the end) against the DEM's"));
+  k.push_back(choice<VerifyParams::QRoute>(
+      "verify.q_route", [](Case& c) -> VerifyParams::QRoute& { return c.verify.q_route; },
+      {{"eq9", VerifyParams::QRoute::eq9},
+       {"wrel", VerifyParams::QRoute::wrel},
+       {"com", VerifyParams::QRoute::com},
+       {"pde_fit", VerifyParams::QRoute::pde_fit}},
+      "which measured q seeds the PDE of the verdict: eq. 9 (B g cos(theta) / c), the relative "
+      "velocity w_l - w, the initial centre-of-mass slope, or the PDE least-squares fit"));
   return k;
 }
 

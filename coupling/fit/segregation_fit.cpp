@@ -128,7 +128,9 @@ SegregationFit fit_fields(const cg::CgFields& f, double g_normal, double kappa) 
   auto excess = [](const Node& e) { return e.f_l - e.phi_l; };
   auto excess_kin = [](const Node& e) { return e.f_kin_l - e.phi_l; };
   const double den = phi_integral(n, seg);
-  r.B = den != 0 ? phi_integral(n, excess) / den : nan;
+  r.B_num = phi_integral(n, excess);
+  r.B_den = den;
+  r.B = den != 0 ? r.B_num / den : nan;
   r.B_kin = den != 0 ? phi_integral(n, excess_kin) / den : nan;
   r.B_ls = slope_through_origin(n, seg, excess);
   r.B_kin_ls = slope_through_origin(n, seg, excess_kin);
@@ -149,6 +151,8 @@ SegregationFit fit_fields(const cg::CgFields& f, double g_normal, double kappa) 
   }
   const double den_l = trapz(n, [](const Node& e) { return e.rho_l * (e.w_l - e.w); });
   const double den_s = trapz(n, [](const Node& e) { return e.rho_s * (e.w_s - e.w); });
+  r.c_num = num_l;
+  r.c_den = den_l;
   r.c_l = den_l != 0 ? num_l / den_l : nan;
   r.c_s = den_s != 0 ? num_s / den_s : nan;
   r.q = r.B / r.c_l * g_normal;
@@ -157,6 +161,7 @@ SegregationFit fit_fields(const cg::CgFields& f, double g_normal, double kappa) 
   const double w_mean = trapz(n, [](const Node& e) { return e.rho * e.w; }) / mass;
   const double w_l = mass_l > 0 ? trapz(n, [](const Node& e) { return e.rho_l * e.w_l; }) / mass_l : nan;
   r.w_rel = w_l - w_mean;
+  r.phi_s_large = mass_l > 0 ? trapz(n, [](const Node& e) { return e.rho_l * e.phi_s; }) / mass_l : nan;
   r.u_mean = trapz(n, [](const Node& e) { return e.rho * e.u; }) / mass;
   const double zb = r.depth.z_b;
   r.com_l = mass_l > 0 ? trapz(n, [zb](const Node& e) { return e.rho_l * (e.z - zb); }) / mass_l : nan;

@@ -55,7 +55,7 @@ TEST_CASE("resolved case text reads back to the same case", "[case]") {
   }
 }
 
-TEST_CASE("--set overrides are validated like the file", "[case]") {
+TEST_CASE("overrides (--set) are validated like the file", "[case]") {
   const auto c = read_case_text("[dem]\nangle = 20.0\n", "a.toml",
                                 {"dem.angle=30", "cg.kernel=gauss", "pde.output_times=[0.1, 0.2]"});
   CHECK(c.dem.angle_deg == 30.0);

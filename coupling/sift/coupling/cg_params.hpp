@@ -28,6 +28,7 @@ struct CgParams {
   double z_min = std::numeric_limits<double>::quiet_NaN();
   double z_max = std::numeric_limits<double>::quiet_NaN();
   int blocks = 10;           // blocks per window for the standard errors (block averaging)
+  int threads = 1;           // OpenMP threads per sample; 0 = all available (one per 2000 items)
 };
 
 }  // namespace sift::coupling

@@ -51,6 +51,11 @@ struct VerifyParams {
   double l1_max = 0.15;        // largest allowed window-mean L1 distance of phi_l profiles
   double com_max = 0.1;        // largest allowed centre-of-mass difference, in units of h
   bool require_rise = true;    // large particles must rise (w_l - w > 0 on average)
+  double rise_max = 0.5;       // largest relative error of the PDE's centre-of-mass rise
+  // Which measured q seeds the PDE of the verdict: eq9 (B g cos(theta) / c, the seed paper's
+  // route), wrel (w_l - w = q <phi_s>_l), com (initial centre-of-mass slope), pde_fit.
+  enum class QRoute { eq9, wrel, com, pde_fit };
+  QRoute q_route = QRoute::eq9;
 };
 
 struct Case {

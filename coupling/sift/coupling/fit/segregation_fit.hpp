@@ -38,6 +38,11 @@ struct SegregationFit {
   double u_mean = 0;       // mass-weighted mean downslope velocity
   double com_l = 0;        // centre of mass of the large particles above z_b
   double com_s = 0;
+  // The parts of the ratio estimators, so that several windows can be pooled (a ratio of sums is
+  // far steadier than a median of ratios when the denominators are small and noisy):
+  // B = B_num / B_den (eq. 15), c = c_num / c_den (eq. 16, large constituent).
+  double B_num = 0, B_den = 0, c_num = 0, c_den = 0;
+  double phi_s_large = 0;  // <phi^s> weighted by the large particles: w_rel = q phi_s_large
 };
 
 // g_normal = g cos(theta) > 0.

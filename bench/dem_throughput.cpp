@@ -1,0 +1,181 @@
+// DEM throughput on the settled paper chute (DESIGN §9): particle-steps per second for 1 and 2
+// OpenMP threads, on the paper scene (6481 flowing particles on an 83.3 x 5 base) and on a 4x
+// longer copy of it (linear scaling), with contact recording off and on.
+//
+//   dem_throughput [--quick]
+//
+// Prints `dem_throughput scene=... threads=... particles=... steps=... median_s=...
+// particle_steps_per_s=...` per measurement and writes the table into docs/performance.md.
+#include "performance_doc.hpp"
+#include "sift/dem/engine.hpp"
+
+#include <fmt/core.h>
+
+#include <fstream>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+using namespace sift::dem;
+
+namespace {
+
+DemParams paper_params() {
+  DemParams p;
+  p.n_small = 5000;
+  p.n_large = 1481;
+  p.size_ratio = 1.5;
+  p.length = 83.3;
+  p.width = 5.0;
+  p.angle_deg = 25.0;
+  p.contact_time = 0.005;
+  p.restitution = 0.6;
+  p.friction = 0.8;
+  p.time_step = 1e-4;
+  p.skin = 0.2;
+  p.seed = 1;
+  p.fill_fraction = 0.35;
+  // As dense as random sequential addition gets in practice (287 base particles on 83.3 x 5;
+  // the LIGGGHTS reference scene had 291).
+  p.base_coverage = 1.0;
+  return p;
+}
+
+// The engine's state as a Scene, copied `copies` times along x (ids reassembled small, large,
+// base). Springs are not carried: the copy starts with fresh contacts.
+Scene replicate(const Engine& e, int copies) {
+  Scene s;
+  s.length = e.length() * copies;
+  s.width = e.width();
+  s.gravity = e.gravity();
+  s.floor_wall = true;
+  const auto x = e.positions(), v = e.velocities(), w = e.angular_velocities();
+  const auto sp = e.species();
+  for (int species : {0, 1, 2})
+    for (int c = 0; c < copies; ++c)
+      for (std::size_t k = 0; k < x.size(); ++k) {
+        if (sp[k] != species) continue;
+        Eigen::Vector3d xc = x[k];
+        xc.x() = xc.x() - e.length() * std::floor(xc.x() / e.length()) + c * e.length();
+        s.position.push_back(xc);
+        s.velocity.push_back(v[k]);
+        s.omega.push_back(w[k]);
+        s.species.push_back(species);
+      }
+  return s;
+}
+
+// The 1-minute load average: the machines here are shared, and a busy neighbour halves what two
+// threads can do.
+std::string load_average() {
+  std::ifstream in("/proc/loadavg");
+  std::string one;
+  in >> one;
+  return one.empty() ? "?" : one;
+}
+
+struct Row {
+  std::string scene;
+  int threads;
+  bool record;
+  long long steps;
+  std::unique_ptr<Engine> engine;
+  std::vector<double> times;
+  double median_s = 0, rate = 0;
+};
+
+Row make_row(const std::string& name, const DemParams& params, const Scene& scene, int threads,
+             bool record, long long steps) {
+  DemParams p = params;
+  p.threads = threads;
+  Row row{name, threads, record, steps, std::make_unique<Engine>(p, scene), {}};
+  row.engine->set_record_contacts(record);
+  row.engine->advance(steps / 4);  // warm caches and let the first rebuilds happen
+  return row;
+}
+
+// One timed run of every row per round, so that a noisy neighbour slows all rows alike.
+void measure(std::vector<Row>& rows, int runs) {
+  for (int r = 0; r < runs; ++r)
+    for (auto& row : rows) {
+      const auto t0 = std::chrono::steady_clock::now();
+      row.engine->advance(row.steps);
+      row.times.push_back(
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+  for (auto& row : rows) {
+    std::vector<double> t = row.times;
+    std::sort(t.begin(), t.end());
+    row.median_s = t[t.size() / 2];
+    const Engine& e = *row.engine;
+    row.rate = e.n_particles() * row.steps / row.median_s;
+    fmt::print("dem_throughput scene={} threads={} contacts={} particles={} steps={} median_s={:.4f} "
+               "particle_steps_per_s={:.4g} rebuild_interval={:.1f} load={}\n",
+               row.scene, row.threads, row.record ? "on" : "off", e.n_particles(), row.steps,
+               row.median_s, row.rate,
+               double(e.step_count()) / std::max<long long>(1, e.rebuild_count()), load_average());
+  }
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool quick = false;
+  for (int k = 1; k < argc; ++k) {
+    if (std::strcmp(argv[k], "--quick") == 0) {
+      quick = true;
+    } else {
+      fmt::print(stderr, "usage: dem_throughput [--quick]\n");
+      return 2;
+    }
+  }
+  const long long steps = quick ? 400 : 2000;
+  const int runs = quick ? 3 : 7;
+
+  // Settle: the loose packing falls onto the base and starts to flow. A larger step (t_c/12,
+  // within the t_c/10 bound) makes this cheap; the measurement then uses dt = 1e-4.
+  const DemParams paper = paper_params();
+  DemParams settle = paper;
+  settle.time_step = paper.contact_time / 12.0;
+  settle.threads = 2;
+  const double settle_time = quick ? 8.0 : 15.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  Engine e(settle);
+  e.advance(static_cast<long long>(settle_time / settle.time_step));
+  fmt::print("# settled the paper scene for t = {} in {:.1f} s ({} particles)\n", settle_time,
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+             e.n_particles());
+
+  std::vector<Row> rows;
+  const Scene one = replicate(e, 1), four = replicate(e, 4);
+  for (int threads : {1, 2}) {
+    rows.push_back(make_row("paper", paper, one, threads, false, steps));
+    rows.push_back(make_row("paper", paper, one, threads, true, steps));
+    rows.push_back(make_row("paper_x4", paper, four, threads, false, steps / 4));
+  }
+  measure(rows, runs);
+
+  std::string md =
+      "DEM throughput (`bench/dem_throughput`): paper chute (theta = 25 deg, d_l/d_s = 1.5, "
+      "5000 small + 1481 large on a base of " + std::to_string(e.n_base()) +
+      ", t_c = 0.005, dt = 1e-4, skin 0.2), settled for t = " + fmt::format("{}", settle_time) +
+      " after release, so flowing; particle-steps per second counting base particles, median of " +
+      std::to_string(runs) + " runs, interleaved" + (quick ? " (--quick)" : "") +
+      ". paper_x4 is the same packing copied 4x along x. Shared 2-core machine, 1-minute load "
+      "average at the end " + load_average() +
+      ". Reference: LIGGGHTS 1.20e7 (1 core), 2.56e7 (2 cores) on the paper scene.\n\n"
+      "| scene | threads | contacts recorded | particles | steps | median s | particle-steps/s |\n"
+      "|---|---|---|---|---|---|---|\n";
+  for (const auto& r : rows)
+    md += fmt::format("| {} | {} | {} | {} | {} | {:.4f} | {:.3g} |\n", r.scene, r.threads,
+                      r.record ? "yes" : "no", r.engine->n_particles(), r.steps, r.median_s,
+                      r.rate);
+  sift::bench::update_performance_section("dem_throughput", md);
+  return 0;
+}

@@ -1,0 +1,156 @@
+// `sift run`: DEM with on-the-fly coarse-graining -> fits -> seeded PDE -> comparison -> verdict,
+// into one run file, with checkpoints (every checkpoint_interval wall seconds, on SIGINT/SIGTERM,
+// and at the end) from which `--resume` continues bitwise.
+#include <fmt/core.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+
+#include "sift/coupling/case/case_reader.hpp"
+#include "sift/coupling/io/cg_output.hpp"
+#include "sift/coupling/io/checkpoint.hpp"
+#include "sift/coupling/io/frames_writer.hpp"
+#include "sift/coupling/io/run_file.hpp"
+#include "sift/coupling/jobs.hpp"
+#include "sift/coupling/pde_output.hpp"
+#include "sift/coupling/pipeline/analysis.hpp"
+#include "sift/coupling/pipeline/engine_frame.hpp"
+#include "sift/coupling/pipeline/run_output.hpp"
+#include "sift/error.hpp"
+#include "sift/progress.hpp"
+
+namespace sift::coupling {
+
+namespace {
+
+std::atomic<int> g_signal{0};
+extern "C" void on_signal(int sig) { g_signal = sig; }
+
+// Installs SIGINT/SIGTERM handlers for the lifetime of the DEM loop, restoring the old ones.
+class SignalGuard {
+ public:
+  SignalGuard() {
+    g_signal = 0;
+    old_int_ = std::signal(SIGINT, on_signal);
+    old_term_ = std::signal(SIGTERM, on_signal);
+  }
+  ~SignalGuard() {
+    std::signal(SIGINT, old_int_);
+    std::signal(SIGTERM, old_term_);
+  }
+  int signal() const { return g_signal; }
+
+ private:
+  void (*old_int_)(int);
+  void (*old_term_)(int);
+};
+
+struct LoopState {
+  long next_frame = 0;
+};
+
+void save(const std::string& path, const Case& c, const dem::Engine& engine,
+          const cg::CgAccumulator& acc, const LoopState& loop) {
+  write_checkpoint(path, engine.save_state(), format_case(c), [&](const h5::Group& root) {
+    acc.save(root.require_group("cg_accumulator"));
+    root.set_attr("next_frame", static_cast<std::int64_t>(loop.next_frame));
+  });
+}
+
+}  // namespace
+
+int run_case_job(const Case& c, const JobOptions& o) {
+  const std::string ckpt = checkpoint_path(o.output);
+  if (o.resume && !std::filesystem::exists(ckpt))
+    throw IoError(ckpt, "", "no checkpoint to resume from (run without --resume)");
+  RunFile out(o.output, o.force, o.resume);
+  const h5::Group root = out.root();
+
+  dem::Engine engine(c.dem);
+  engine.set_record_contacts(true);
+  cg::CgAccumulator acc(c.cg);
+  LoopState loop;
+  if (o.resume) {
+    std::string stored_case;
+    const dem::State s = read_checkpoint(ckpt, &stored_case, [&](const h5::Group& g) {
+      acc.restore(g.open_group("cg_accumulator"));
+      loop.next_frame = g.attr_int64("next_frame");
+    });
+    if (stored_case != format_case(c))
+      throw ConfigError(c.path, 0, "", "", "the case differs from the one the checkpoint was made with",
+                        "resume with the same case and --set values");
+    engine.restore_state(s);
+  } else {
+    out.write_header(c);
+  }
+  write_dem_attributes(root, c, engine);
+  out.flush();
+
+  Progress progress(Progress::detect_style(o.quiet));
+  const double t_end = c.dem.t_end;
+  const double dt = engine.dt();
+  progress.begin("dem", c.units.to_user(engine.time(), Dim::time), c.units.to_user(t_end, Dim::time));
+  using clock = std::chrono::steady_clock;
+  auto last_checkpoint = clock::now();
+  {
+    SignalGuard signals;
+    while (engine.time() < t_end - 0.5 * dt) {
+      engine.step();
+      const double t = engine.time();
+      if (acc.wants(t)) acc.add(engine_frame(engine));
+      if (c.output.frames_interval > 0 &&
+          t >= loop.next_frame * c.output.frames_interval - 0.5 * dt) {
+        const Frame f = engine_frame(engine, c.output.contacts);
+        write_frame(root, loop.next_frame, f, engine.angular_velocities(), c.output.contacts,
+                    c.units.length(), c.units.time(), c.units.mass());
+        ++loop.next_frame;
+      }
+      if (engine.step_count() % 64 == 0) {
+        progress.update(c.units.to_user(t, Dim::time));
+        const double since =
+            std::chrono::duration<double>(clock::now() - last_checkpoint).count();
+        if (signals.signal() || since >= c.output.checkpoint_interval) {
+          save(ckpt, c, engine, acc, loop);
+          out.flush();
+          last_checkpoint = clock::now();
+          if (signals.signal()) {
+            progress.finish();
+            throw SimulationError(t, engine.step_count(), -1,
+                                  fmt::format("interrupted by signal {}; checkpoint {} written, "
+                                              "continue with --resume", signals.signal(), ckpt));
+          }
+        }
+      }
+    }
+  }
+  save(ckpt, c, engine, acc, loop);
+  progress.finish();
+
+  const auto& windows = acc.results();
+  write_cg_group(root, c.cg, c.units, windows);
+  out.flush();
+  const double g_normal = std::cos(c.dem.angle_deg * M_PI / 180.0);
+  const Analysis a = analyse(c, windows, g_normal);
+  write_fit_group(root, c, a);
+  if (a.comparison) {
+    write_pde_group(root, a.comparison->pde_params, c.units, a.comparison->pde_solution, std::nullopt);
+  }
+  write_compare_group(root, c, a);
+  out.commit();
+  if (c.output.frames_interval > 0) {
+    std::string xdmf = o.output;
+    if (xdmf.size() > 3 && xdmf.substr(xdmf.size() - 3) == ".h5") xdmf.resize(xdmf.size() - 3);
+    write_xdmf(xdmf + ".xdmf", o.output);
+  }
+
+  const std::string report = o.report_dir.empty() ? report_dir_for(o.output) : o.report_dir;
+  const std::string summary = summary_markdown(c, a, engine, o.output);
+  write_report(report, summary, o.output, o.quiet);
+  fmt::print(o.out, "{}", summary);
+  const bool pass = a.comparison && a.comparison->pass && a.state == FlowState::steady;
+  return pass ? 0 : 1;
+}
+
+}  // namespace sift::coupling

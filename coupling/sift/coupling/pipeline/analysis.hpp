@@ -1,0 +1,75 @@
+#pragma once
+// From coarse-grained windows to the verification (DESIGN §4, §5; issue "pipeline"):
+//   1. fits per window (fit/segregation_fit.hpp) and the state of the flow: steady, still
+//      accelerating, or arrested, from the mean downslope velocity; the equilibration time t_e;
+//   2. q by three routes: eq. 9 from the fitted B and c (pooled over the windows after t_e),
+//      the initial slope of the large particles' centre of mass (dz_l/dt = q phi_s0), and a
+//      nonlinear least-squares fit of the PDE to the DEM's phi_l(z, t) (q, and D);
+//   3. the PDE seeded with the eq. 9 q and the fitted D from the DEM profile at t_e, compared
+//      window by window: L1 distance, centres of mass, time to 90% segregation, a verdict.
+// Profiles are compared on the flow's own depth: each window's phi_l(z) is mapped from
+// [z_b, z_s] of that window onto [0, h] with h the mean depth after t_e.
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sift/continuum/solve.hpp"
+#include "sift/coupling/case/case.hpp"
+#include "sift/coupling/cg/accumulator.hpp"
+#include "sift/coupling/fit/segregation_fit.hpp"
+
+namespace sift::coupling {
+
+enum class FlowState { steady, accelerating, arrested };
+std::string flow_state_name(FlowState s);
+
+// NaN where a route could not be evaluated.
+struct QRoutes {
+  static constexpr double none = std::numeric_limits<double>::quiet_NaN();
+  // eq. 9 with B and c pooled over the windows from t_e to 90% segregation; jackknife se
+  double q_eq9 = none, q_eq9_se = none;
+  double B_pooled = none, c_pooled = none;
+  // from the relative velocity itself: w_l - w = q <phi_s>_l, pooled over the same windows
+  double q_wrel = none, q_wrel_se = none;
+  double q_com = none, q_com_se = none;  // initial slope of the large centre of mass / phi_s0
+  double q_pde = none, D_pde = none;     // least-squares fit of the PDE to the DEM history
+  double q_pde_se = none, D_pde_se = none;
+  bool pde_fit_converged = false;
+};
+
+struct Comparison {
+  std::vector<double> t;                     // window mid-times compared (from t_e)
+  std::vector<double> z;                     // PDE cell centres on [0, h]
+  std::vector<double> phi_dem, phi_pde;      // nt x nz
+  std::vector<double> l1, com_dem, com_pde;  // nt
+  double h = 0, q = 0, D = 0;
+  std::string q_source;                      // the route that gave q (verify.q_route)
+  double t90_dem = 0, t90_pde = 0;           // time to 90% segregation (NaN if not reached)
+  double mean_l1 = 0, max_com_error = 0;     // com error in units of h
+  double mean_w_rel = 0;
+  double rise_dem = 0, rise_pde = 0;         // centre-of-mass rise from t_e to the last window
+  bool pass = false;
+  std::string verdict_reason;
+  continuum::PdeParams pde_params;     // the seeded PDE (scaled units), for /pde
+  continuum::PdeSolution pde_solution;
+};
+
+struct Analysis {
+  std::vector<fit::WindowFit> transient;  // in time order
+  std::optional<fit::WindowFit> steady;
+  FlowState state = FlowState::steady;
+  std::string state_reason;
+  int equilibrated = -1;   // index of the first transient window after equilibration
+  double t_e = 0;
+  QRoutes q;
+  std::optional<Comparison> comparison;
+};
+
+// windows: the accumulator's results (transient then steady). g_normal = g cos(theta).
+Analysis analyse(const Case& c, const std::vector<cg::CgWindowResult>& windows, double g_normal);
+
+// The depth-normalised phi_l of one window on `cells` cell centres of [0, 1].
+std::vector<double> normalised_profile(const cg::CgFields& f, const fit::FlowDepth& d, int cells);
+
+}  // namespace sift::coupling

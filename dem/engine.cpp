@@ -1,0 +1,396 @@
+#include "sift/dem/engine.hpp"
+
+#include "sift/dem/force/pair_loop.hpp"
+#include "sift/dem/integrate/velocity_verlet.hpp"
+#include "sift/dem/neighbor/spring_store.hpp"
+#include "sift/dem/parallel/barrier.hpp"
+#include "sift/dem/scene/chute_scene.hpp"
+#include "sift/error.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <numeric>
+#include <string>
+
+namespace sift::dem {
+namespace {
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument("dem::Engine: " + what);
+}
+
+Scene chute(const DemParams& p) {
+  Rng rng(p.seed);
+  return make_chute_scene(p, rng);
+}
+
+double species_radius(int s, double size_ratio) { return s == large ? 0.5 * size_ratio : 0.5; }
+
+}  // namespace
+
+Engine::Engine(const DemParams& params) : Engine(params, chute(params)) {}
+
+// The engine's own random stream (nothing draws from it yet; it is part of the State so that a
+// future stochastic ingredient restarts exactly) is seeded apart from the scene's.
+Engine::Engine(const DemParams& params, const Scene& scene)
+    : params_(params), rng_(params.seed ^ 0x5eed5eed5eed5eedULL) {
+  require(params.contact_time > 0.0, "contact_time must be > 0");
+  require(params.time_step > 0.0, "time_step must be > 0");
+  require(params.time_step <= params.contact_time / 10.0 || params.allow_large_time_step,
+          "time_step " + std::to_string(params.time_step) + " > contact_time/10 = " +
+              std::to_string(params.contact_time / 10.0) +
+              " (set allow_large_time_step to run anyway)");
+  require(params.size_ratio >= 1.0, "size_ratio must be >= 1");
+  require(params.skin > 0.0, "skin must be > 0");
+  require(params.threads >= 1, "threads must be >= 1");
+  require(params.friction >= 0.0, "friction must be >= 0");
+  const std::size_t n = scene.position.size();
+  require(scene.velocity.size() == n && scene.omega.size() == n && scene.species.size() == n,
+          "scene arrays must have equal sizes");
+
+  dt_ = params.time_step;
+  skin_ = params.skin;
+  threads_ = params.threads;
+  box_ = Box{scene.length, scene.width};
+  gravity_ = scene.gravity;
+  floor_wall_ = scene.floor_wall;
+  cutoff_ = params.size_ratio + skin_;
+  // The conditional minimum image in the loops needs every listed pair, up to the next build,
+  // closer than half the box.
+  require(box_.length > 2.0 * (cutoff_ + skin_) && box_.width > 2.0 * (cutoff_ + skin_),
+          "box length and width must exceed 2 (d_l + 2 skin) = " +
+              std::to_string(2.0 * (cutoff_ + skin_)));
+
+  // Masses in units of the small-particle mass: density 6/pi, so m = (2a)^3.
+  const double m_s = 1.0, m_l = std::pow(params.size_ratio, 3);
+  const double mass[3] = {m_s, m_l, m_s};
+  auto pp = [&](double m_ij) {
+    return make_pair_params(m_ij, params.contact_time, params.restitution, params.friction,
+                            params.tangential_stiffness_ratio, params.tangential_damping_ratio);
+  };
+  for (int a = 0; a < 2; ++a) {
+    for (int b = a; b < 2; ++b) table_.set(a, b, pp(mass[a] * mass[b] / (mass[a] + mass[b])));
+    table_.set(a, base, pp(mass[a]));
+    table_.set(a, wall, pp(mass[a]));
+  }
+  table_.set(base, base, pp(m_s));  // never used: base-base pairs are never searched
+
+  // Particles: flowing first (small, then large), then base, as the scene lists them.
+  int n_flow = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const int s = scene.species[k];
+    require(s == small || s == large || s == base, "species must be 0, 1 or 2");
+    if (s != base) {
+      require(n_flow == static_cast<int>(k), "flowing particles must precede base particles");
+      ++n_flow;
+    }
+    if (k > 0 && s == small) require(scene.species[k - 1] == small, "small must precede large");
+  }
+  p_.resize(n);
+  p_.n_flow = n_flow;
+  radius_by_id_.resize(n);
+  mass_by_id_.resize(n);
+  species_by_id_ = scene.species;
+  for (std::size_t k = 0; k < n; ++k) {
+    const int s = scene.species[k];
+    const double a = species_radius(s, params.size_ratio), m = mass[s];
+    p_.x[k] = scene.position[k].x() - box_.length * std::floor(scene.position[k].x() / box_.length);
+    p_.y[k] = scene.position[k].y() - box_.width * std::floor(scene.position[k].y() / box_.width);
+    p_.z[k] = scene.position[k].z();
+    p_.vx[k] = s == base ? 0.0 : scene.velocity[k].x();
+    p_.vy[k] = s == base ? 0.0 : scene.velocity[k].y();
+    p_.vz[k] = s == base ? 0.0 : scene.velocity[k].z();
+    p_.wx[k] = s == base ? 0.0 : scene.omega[k].x();
+    p_.wy[k] = s == base ? 0.0 : scene.omega[k].y();
+    p_.wz[k] = s == base ? 0.0 : scene.omega[k].z();
+    p_.radius[k] = a;
+    p_.mass[k] = m;
+    p_.inv_mass[k] = s == base ? 0.0 : 1.0 / m;
+    p_.inv_inertia[k] = s == base ? 0.0 : 1.0 / (0.4 * m * a * a);
+    p_.species[k] = s;
+    p_.id[k] = static_cast<int>(k);
+    radius_by_id_[k] = a;
+    mass_by_id_[k] = m;
+    if (floor_wall_ && s != base && p_.z[k] < 0.0)
+      throw SimulationError(0.0, 0, static_cast<long long>(k), "particle starts below the floor");
+  }
+  // The base never moves: sort it by cell once, so its partners are read in memory order.
+  {
+    const CellGrid g = CellGrid::fit(box_.length, box_.width, -1.0, 1.0, cutoff_);
+    std::vector<int> order(n - n_flow);
+    std::iota(order.begin(), order.end(), n_flow);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      return g.cell(p_.x[a], p_.y[a], p_.z[a]) < g.cell(p_.x[b], p_.y[b], p_.z[b]);
+    });
+    std::vector<int> perm(n);
+    std::iota(perm.begin(), perm.begin() + n_flow, 0);
+    std::copy(order.begin(), order.end(), perm.begin() + n_flow);
+    p_.permute_prefix(perm);
+  }
+  wxi_x_.assign(n_flow, 0.0);
+  wxi_y_.assign(n_flow, 0.0);
+  wxi_z_.assign(n_flow, 0.0);
+  rebuild();
+  compute_forces<true>();
+}
+
+void Engine::set_record_contacts(bool on) {
+  record_ = on;
+  if (on) {
+    rec_fx_.resize(nl_.n_slots()), rec_fy_.resize(nl_.n_slots()), rec_fz_.resize(nl_.n_slots());
+    rec_on_.resize(nl_.n_slots());
+    const std::size_t nb = nl_.base_j.size(), nw = nl_.wall.size();
+    brec_fx_.resize(nb), brec_fy_.resize(nb), brec_fz_.resize(nb), brec_on_.resize(nb);
+    wrec_fx_.resize(nw), wrec_fy_.resize(nw), wrec_fz_.resize(nw), wrec_on_.resize(nw);
+  }
+}
+
+void Engine::build_lists_and_extend() {
+  build_neighbor_list(p_, xr_.data(), yr_.data(), zr_.data(), box_, skin_, floor_wall_, threads_, nl_);
+  const std::size_t ext = p_.size() + nl_.n_ghost();
+  for (auto* v : {&p_.fx, &p_.fy, &p_.fz, &p_.tx, &p_.ty, &p_.tz}) v->resize(ext, 0.0);
+  recorded_ = false;
+  set_record_contacts(record_);
+}
+
+void Engine::rebuild() {
+  const int nf = p_.n_flow;
+  // Keep the springs of touching pairs by id: the slots are about to be renumbered.
+  SpringStore springs;
+  for (int i = 0; i < nf && !nl_.row.empty(); ++i) {
+    for (int k = nl_.row[i]; k < nl_.row[i + 1]; ++k)
+      if (nl_.xi_x[k] != 0.0 || nl_.xi_y[k] != 0.0 || nl_.xi_z[k] != 0.0)
+        springs.add(p_.id[i], p_.id[nl_.j[k]], nl_.xi_x[k], nl_.xi_y[k], nl_.xi_z[k]);
+    for (int k = nl_.base_row[i]; k < nl_.base_row[i + 1]; ++k)
+      if (nl_.bxi_x[k] != 0.0 || nl_.bxi_y[k] != 0.0 || nl_.bxi_z[k] != 0.0)
+        springs.add(p_.id[i], p_.id[nl_.base_j[k]], nl_.bxi_x[k], nl_.bxi_y[k], nl_.bxi_z[k]);
+  }
+  springs.finish(static_cast<int>(p_.size()));
+
+  // Wrap into the box, then sort the flowing particles by cell (locality in the loops).
+  for (int i = 0; i < nf; ++i) {
+    p_.x[i] -= box_.length * std::floor(p_.x[i] / box_.length);
+    p_.y[i] -= box_.width * std::floor(p_.y[i] / box_.width);
+  }
+  const std::vector<int> perm = cell_order(p_, box_, cutoff_);
+  p_.permute_prefix(perm);
+  for (auto* w : {&wxi_x_, &wxi_y_, &wxi_z_}) {
+    std::vector<double> tmp(nf);
+    for (int k = 0; k < nf; ++k) tmp[k] = (*w)[perm[k]];
+    *w = std::move(tmp);
+  }
+  xr_ = p_.x;
+  yr_ = p_.y;
+  zr_ = p_.z;
+  try {
+    build_lists_and_extend();
+  } catch (const SimulationError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw SimulationError(t_, step_, -1, e.what());
+  }
+
+  for (int i = 0; i < nf; ++i) {
+    for (int k = nl_.row[i]; k < nl_.row[i + 1]; ++k)
+      springs.find(p_.id[i], p_.id[nl_.j[k]], nl_.xi_x[k], nl_.xi_y[k], nl_.xi_z[k]);
+    for (int k = nl_.base_row[i]; k < nl_.base_row[i + 1]; ++k)
+      springs.find(p_.id[i], p_.id[nl_.base_j[k]], nl_.bxi_x[k], nl_.bxi_y[k], nl_.bxi_z[k]);
+  }
+  ++rebuilds_;
+}
+
+template <bool Record>
+double Engine::force_phase(int t) {
+  const int n = static_cast<int>(p_.size());
+  ForceView v{p_.x.data(),  p_.y.data(),  p_.z.data(),  p_.vx.data(), p_.vy.data(),
+              p_.vz.data(), p_.wx.data(), p_.wy.data(), p_.wz.data(), p_.radius.data(),
+              p_.species.data(), p_.fx.data(), p_.fy.data(), p_.fz.data(), p_.tx.data(),
+              p_.ty.data(), p_.tz.data(), box_.length, box_.width, dt_, &table_};
+  SlotRecord rec{rec_fx_.data(), rec_fy_.data(), rec_fz_.data(), rec_on_.data()};
+  SlotRecord brec{brec_fx_.data(), brec_fy_.data(), brec_fz_.data(), brec_on_.data()};
+  SlotRecord wrec{wrec_fx_.data(), wrec_fy_.data(), wrec_fz_.data(), wrec_on_.data()};
+  const double gx = gravity_.x(), gy = gravity_.y(), gz = gravity_.z();
+  const int b = nl_.part[t], e = nl_.part[t + 1];
+  for (int i = b; i < e; ++i) {
+    const double m = p_.mass[i];
+    v.fx[i] = m * gx;
+    v.fy[i] = m * gy;
+    v.fz[i] = m * gz;
+    v.tx[i] = v.ty[i] = v.tz[i] = 0.0;
+  }
+  for (int g = n + nl_.ghost_part[t]; g < n + nl_.ghost_part[t + 1]; ++g)
+    v.fx[g] = v.fy[g] = v.fz[g] = v.tx[g] = v.ty[g] = v.tz[g] = 0.0;
+  double w = contact_rows<Law, Record, true>(v, b, e, nl_.row.data(), nl_.j.data(),
+                                             nl_.write.data(), nl_.xi_x.data(), nl_.xi_y.data(),
+                                             nl_.xi_z.data(), rec);
+  w = std::max(w, contact_rows<Law, Record, false>(v, b, e, nl_.base_row.data(),
+                                                   nl_.base_j.data(), nullptr, nl_.bxi_x.data(),
+                                                   nl_.bxi_y.data(), nl_.bxi_z.data(), brec));
+  w = std::max(w, wall_contacts<Law, Record>(v, nl_.wall.data(), nl_.wall_part[t],
+                                             nl_.wall_part[t + 1], wxi_x_.data(), wxi_y_.data(),
+                                             wxi_z_.data(), wrec));
+  return w;
+}
+
+void Engine::ghost_phase(int t) {
+  const int n = static_cast<int>(p_.size());
+  double* fx = p_.fx.data();
+  double* fy = p_.fy.data();
+  double* fz = p_.fz.data();
+  double* tx = p_.tx.data();
+  double* ty = p_.ty.data();
+  double* tz = p_.tz.data();
+  for (int q = nl_.ghost_apply_part[t]; q < nl_.ghost_apply_part[t + 1]; ++q) {
+    const int g = nl_.ghost_apply[q], i = nl_.ghost_target[g];
+    fx[i] += fx[n + g];
+    fy[i] += fy[n + g];
+    fz[i] += fz[n + g];
+    tx[i] += tx[n + g];
+    ty[i] += ty[n + g];
+    tz[i] += tz[n + g];
+  }
+}
+
+template <bool Record>
+void Engine::compute_forces() {
+  double worst = -HUGE_VAL;
+#pragma omp parallel num_threads(threads_) if (threads_ > 1) reduction(max : worst)
+  {
+    const int t = omp_get_thread_num();
+    worst = std::max(worst, force_phase<Record>(t));
+#pragma omp barrier
+    ghost_phase(t);
+  }
+  recorded_ = Record;
+  if (worst > 0.0) throw_overlap();
+}
+
+void Engine::throw_overlap() const {
+  const double L = box_.length, W = box_.width;
+  for (int i = 0; i < p_.n_flow; ++i) {
+    auto check = [&](int j) {
+      double dx = p_.x[i] - p_.x[j], dy = p_.y[i] - p_.y[j];
+      const double dz = p_.z[i] - p_.z[j];
+      dx -= L * std::round(dx / L);
+      dy -= W * std::round(dy / W);
+      const double delta = p_.radius[i] + p_.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
+      if (delta > 0.2 * std::min(p_.radius[i], p_.radius[j]))
+        throw SimulationError(t_, step_, p_.id[i],
+                              "overlap " + std::to_string(delta) + " with particle " +
+                                  std::to_string(p_.id[j]) +
+                                  " exceeds 10% of the smaller diameter");
+    };
+    for (int k = nl_.row[i]; k < nl_.row[i + 1]; ++k) check(nl_.j[k]);
+    for (int k = nl_.base_row[i]; k < nl_.base_row[i + 1]; ++k) check(nl_.base_j[k]);
+    if (floor_wall_ && p_.radius[i] - p_.z[i] > 0.2 * p_.radius[i])
+      throw SimulationError(t_, step_, p_.id[i],
+                            "overlap " + std::to_string(p_.radius[i] - p_.z[i]) +
+                                " with the floor wall exceeds 10% of the diameter");
+  }
+  throw SimulationError(t_, step_, -1, "overlap above 10% of the smaller diameter");
+}
+
+void Engine::step() { advance(1); }
+
+void Engine::advance(long long n) {
+  if (record_) advance_impl<true>(n); else advance_impl<false>(n);
+}
+
+// One parallel region for all n steps (a region per phase would cost a fork and join each).
+// Per step, two barriers: kick + drift of the own range; barrier; rebuild if some particle moved
+// more than skin/2 (one thread, the others wait); forces of the own rows; barrier; overlap check,
+// ghosts onto the own range and the closing kick. The next step's kick + drift touches only the
+// own range, so it needs no barrier before it. Every thread takes the same branches from the
+// same shared values, so the barriers always match.
+template <bool Record>
+void Engine::advance_impl(long long n) {
+  if (n <= 0) return;
+  const double h = 0.5 * dt_, trigger = 0.25 * skin_ * skin_;
+  std::vector<double> moved(threads_, 0.0), overlap(threads_, 0.0);
+  std::exception_ptr error;
+  Barrier barrier(threads_);
+#pragma omp parallel num_threads(threads_) if (threads_ > 1)
+  {
+    const int t = omp_get_thread_num();
+    for (long long s = 0; s < n; ++s) {
+      moved[t] = kick_drift(p_, xr_.data(), yr_.data(), zr_.data(), nl_.part[t], nl_.part[t + 1],
+                            h, dt_);
+      barrier.arrive_and_wait();
+      double worst = 0.0;
+      for (double m : moved) worst = std::max(worst, m);  // +inf: a non-finite state
+      if (worst > trigger) {
+        if (t == 0) {
+          try {
+            check_state(worst);
+            rebuild();
+          } catch (...) {
+            error = std::current_exception();
+          }
+        }
+        barrier.arrive_and_wait();
+        if (error) break;
+      }
+      const long long step = step_ + 1;
+      overlap[t] = force_phase<Record>(t);
+      barrier.arrive_and_wait();
+      if (t == 0) {
+        step_ = step;
+        t_ = static_cast<double>(step) * dt_;
+      }
+      double over = -HUGE_VAL;
+      for (double o : overlap) over = std::max(over, o);
+      if (over > 0.0) {
+        barrier.arrive_and_wait();  // step_ and t_ are set
+        if (t == 0) {
+          try {
+            throw_overlap();
+          } catch (...) {
+            error = std::current_exception();
+          }
+        }
+        break;
+      }
+      ghost_phase(t);
+      kick(p_, nl_.part[t], nl_.part[t + 1], h);
+    }
+  }
+  recorded_ = Record;
+  if (error) std::rethrow_exception(error);
+}
+
+// Called before a rebuild: a non-finite state or a flowing particle below the floor is fatal.
+void Engine::check_state(double worst_move) const {
+  const int nf = p_.n_flow;
+  if (!std::isfinite(worst_move)) {
+    for (int i = 0; i < nf; ++i)
+      if (!std::isfinite(p_.x[i] + p_.y[i] + p_.z[i] + p_.vx[i] + p_.vy[i] + p_.vz[i]))
+        throw SimulationError(t_ + dt_, step_ + 1, p_.id[i], "non-finite position or velocity");
+    throw SimulationError(t_ + dt_, step_ + 1, -1, "non-finite state");
+  }
+  if (floor_wall_)
+    for (int i = 0; i < nf; ++i)
+      if (p_.z[i] < 0.0)
+        throw SimulationError(t_ + dt_, step_ + 1, p_.id[i],
+                              "particle below the base (z = " + std::to_string(p_.z[i]) + ")");
+}
+
+namespace {
+std::vector<Eigen::Vector3d> by_id(const Particles& p, const std::vector<double>& x,
+                                   const std::vector<double>& y, const std::vector<double>& z) {
+  std::vector<Eigen::Vector3d> out(p.size());
+  for (std::size_t k = 0; k < p.size(); ++k) out[p.id[k]] = Eigen::Vector3d(x[k], y[k], z[k]);
+  return out;
+}
+}  // namespace
+
+std::vector<Eigen::Vector3d> Engine::positions() const { return by_id(p_, p_.x, p_.y, p_.z); }
+std::vector<Eigen::Vector3d> Engine::velocities() const { return by_id(p_, p_.vx, p_.vy, p_.vz); }
+std::vector<Eigen::Vector3d> Engine::angular_velocities() const {
+  return by_id(p_, p_.wx, p_.wy, p_.wz);
+}
+std::vector<Eigen::Vector3d> Engine::forces() const { return by_id(p_, p_.fx, p_.fy, p_.fz); }
+
+}  // namespace sift::dem

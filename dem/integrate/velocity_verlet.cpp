@@ -1,0 +1,72 @@
+#include "sift/dem/integrate/velocity_verlet.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sift::dem {
+namespace {
+
+// Plain restrict-qualified arrays, so that the compiler vectorises these loops.
+void kick_arrays(int n, double h, double* __restrict v, const double* __restrict f,
+                 const double* __restrict inv) {
+  for (int i = 0; i < n; ++i) v[i] += h * inv[i] * f[i];
+}
+
+double kick_drift_arrays(int n, double h, double dt, double* __restrict x, double* __restrict y,
+                         double* __restrict z, double* __restrict vx, double* __restrict vy,
+                         double* __restrict vz, double* __restrict wx, double* __restrict wy,
+                         double* __restrict wz, const double* __restrict fx,
+                         const double* __restrict fy, const double* __restrict fz,
+                         const double* __restrict tx, const double* __restrict ty,
+                         const double* __restrict tz, const double* __restrict im,
+                         const double* __restrict ii, const double* __restrict xr,
+                         const double* __restrict yr, const double* __restrict zr,
+                         double& check) {
+  double worst = 0.0, sum = 0.0;
+#pragma omp simd reduction(max : worst) reduction(+ : sum)
+  for (int i = 0; i < n; ++i) {
+    vx[i] += h * im[i] * fx[i];
+    vy[i] += h * im[i] * fy[i];
+    vz[i] += h * im[i] * fz[i];
+    wx[i] += h * ii[i] * tx[i];
+    wy[i] += h * ii[i] * ty[i];
+    wz[i] += h * ii[i] * tz[i];
+    x[i] += dt * vx[i];
+    y[i] += dt * vy[i];
+    z[i] += dt * vz[i];
+    const double dx = x[i] - xr[i], dy = y[i] - yr[i], dz = z[i] - zr[i];
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    worst = std::max(worst, d2);
+    sum += d2;
+  }
+  check = sum;
+  return worst;
+}
+
+}  // namespace
+
+double kick_drift(Particles& p, const double* xr, const double* yr, const double* zr, int begin,
+                  int end, double h, double dt) {
+  const int b = begin;
+  double check = 0.0;
+  const double worst = kick_drift_arrays(
+      end - begin, h, dt, p.x.data() + b, p.y.data() + b, p.z.data() + b, p.vx.data() + b,
+      p.vy.data() + b, p.vz.data() + b, p.wx.data() + b, p.wy.data() + b, p.wz.data() + b,
+      p.fx.data() + b, p.fy.data() + b, p.fz.data() + b, p.tx.data() + b, p.ty.data() + b,
+      p.tz.data() + b, p.inv_mass.data() + b, p.inv_inertia.data() + b, xr + b, yr + b, zr + b,
+      check);
+  // NaN or inf anywhere makes the sum non-finite.
+  return std::isfinite(check) ? worst : HUGE_VAL;
+}
+
+void kick(Particles& p, int begin, int end, double h) {
+  const int n = end - begin;
+  kick_arrays(n, h, p.vx.data() + begin, p.fx.data() + begin, p.inv_mass.data() + begin);
+  kick_arrays(n, h, p.vy.data() + begin, p.fy.data() + begin, p.inv_mass.data() + begin);
+  kick_arrays(n, h, p.vz.data() + begin, p.fz.data() + begin, p.inv_mass.data() + begin);
+  kick_arrays(n, h, p.wx.data() + begin, p.tx.data() + begin, p.inv_inertia.data() + begin);
+  kick_arrays(n, h, p.wy.data() + begin, p.ty.data() + begin, p.inv_inertia.data() + begin);
+  kick_arrays(n, h, p.wz.data() + begin, p.tz.data() + begin, p.inv_inertia.data() + begin);
+}
+
+}  // namespace sift::dem

@@ -1,0 +1,164 @@
+#include "sift/dem/neighbor/neighbor_list.hpp"
+
+#include "sift/dem/particles.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace sift::dem {
+namespace {
+
+double max_radius(const Particles& p) {
+  double a = 0.0;
+  for (double r : p.radius) a = std::max(a, r);
+  return a;
+}
+
+CellGrid grid_for(const Particles& p, const double* zr, Box box, double cutoff) {
+  double z_min = 0.0, z_max = 0.0;
+  if (p.size() > 0) z_min = z_max = zr[0];
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    z_min = std::min(z_min, zr[k]);
+    z_max = std::max(z_max, zr[k]);
+  }
+  return CellGrid::fit(box.length, box.width, z_min, z_max, cutoff);
+}
+
+// Particles [first, last) binned by cell: CSR start per cell and the members in index order.
+void bin(const CellGrid& g, const double* xr, const double* yr, const double* zr, int first,
+         int last, std::vector<int>& start, std::vector<int>& members) {
+  start.assign(g.size() + 1, 0);
+  for (int k = first; k < last; ++k) ++start[g.cell(xr[k], yr[k], zr[k]) + 1];
+  for (int c = 0; c < g.size(); ++c) start[c + 1] += start[c];
+  members.resize(last - first);
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (int k = first; k < last; ++k) members[fill[g.cell(xr[k], yr[k], zr[k])]++] = k;
+}
+
+}  // namespace
+
+std::vector<int> cell_order(const Particles& p, Box box, double cutoff) {
+  const CellGrid g = grid_for(p, p.z.data(), box, cutoff);
+  std::vector<int> start, members;
+  bin(g, p.x.data(), p.y.data(), p.z.data(), 0, p.n_flow, start, members);
+  return members;
+}
+
+void build_neighbor_list(const Particles& p, const double* xr, const double* yr, const double* zr,
+                         Box box, double skin, bool floor_wall, int threads, NeighborList& out) {
+  const int nf = p.n_flow, n = static_cast<int>(p.size());
+  const double cutoff = 2.0 * max_radius(p) + skin;
+  const CellGrid g = grid_for(p, zr, box, cutoff);
+  std::vector<int> fstart, fmem, bstart, bmem;
+  bin(g, xr, yr, zr, 0, nf, fstart, fmem);
+  bin(g, xr, yr, zr, nf, n, bstart, bmem);
+  const double L = box.length, W = box.width, hL = 0.5 * L, hW = 0.5 * W;
+
+  out.row.assign(nf + 1, 0);
+  out.base_row.assign(nf + 1, 0);
+  out.j.clear();
+  out.base_j.clear();
+  std::vector<int> cand;
+  for (int i = 0; i < nf; ++i) {
+    const double xi = xr[i], yi = yr[i], zi = zr[i], ai = p.radius[i];
+    const int c = g.cell(xi, yi, zi);
+    const int ix = c % g.nx, iy = (c / g.nx) % g.ny, iz = c / (g.nx * g.ny);
+    int ax[3], ay[3];
+    const int mx = CellGrid::adjacent(ix, g.nx, ax), my = CellGrid::adjacent(iy, g.ny, ay);
+    auto near = [&](int k) {
+      double dx = xi - xr[k], dy = yi - yr[k];
+      const double dz = zi - zr[k];
+      if (dx > hL) dx -= L; else if (dx < -hL) dx += L;
+      if (dy > hW) dy -= W; else if (dy < -hW) dy += W;
+      const double s = ai + p.radius[k] + skin;
+      return dx * dx + dy * dy + dz * dz < s * s;
+    };
+    // Partners in cell order, each cell's members in index order: deterministic.
+    cand.clear();
+    for (int kz = std::max(0, iz - 1); kz <= std::min(g.nz - 1, iz + 1); ++kz)
+      for (int a = 0; a < my; ++a)
+        for (int b = 0; b < mx; ++b) {
+          const int cc = (kz * g.ny + ay[a]) * g.nx + ax[b];
+          for (int m = fstart[cc]; m < fstart[cc + 1]; ++m)
+            if (fmem[m] > i && near(fmem[m])) cand.push_back(fmem[m]);
+          for (int m = bstart[cc]; m < bstart[cc + 1]; ++m)
+            if (near(bmem[m])) out.base_j.push_back(bmem[m]);
+        }
+    // Ascending partner index: the partner's data is then read in memory order.
+    std::sort(cand.begin(), cand.end());
+    out.j.insert(out.j.end(), cand.begin(), cand.end());
+    out.row[i + 1] = static_cast<int>(out.j.size());
+    out.base_row[i + 1] = static_cast<int>(out.base_j.size());
+    if (out.row[i + 1] - out.row[i] > max_row || out.base_row[i + 1] - out.base_row[i] > max_row)
+      throw std::runtime_error("neighbour list: particle " + std::to_string(p.id[i]) +
+                               " has more than " + std::to_string(max_row) +
+                               " partners (collapsed packing)");
+  }
+  const std::size_t ns = out.j.size(), nb = out.base_j.size();
+  out.xi_x.assign(ns, 0.0);
+  out.xi_y.assign(ns, 0.0);
+  out.xi_z.assign(ns, 0.0);
+  out.bxi_x.assign(nb, 0.0);
+  out.bxi_y.assign(nb, 0.0);
+  out.bxi_z.assign(nb, 0.0);
+
+  // Row ranges with about equal work (a slot costs about as much as integrating a particle).
+  threads = std::max(1, threads);
+  out.part.assign(threads + 1, nf);
+  out.part[0] = 0;
+  {
+    const double total = static_cast<double>(ns + nb) + nf;
+    int t = 1;
+    for (int i = 0; i < nf && t < threads; ++i) {
+      const double done = out.row[i + 1] + out.base_row[i + 1] + (i + 1.0);
+      if (done >= total * t / threads) out.part[t++] = i + 1;
+    }
+    for (; t < threads; ++t) out.part[t] = nf;
+  }
+
+  // Reactions that leave a thread's range go to ghosts, numbered in slot order.
+  out.write.resize(ns);
+  out.ghost_target.clear();
+  out.ghost_part.assign(threads + 1, 0);
+  for (int t = 0; t < threads; ++t) {
+    const int end = out.part[t + 1];
+    for (int i = out.part[t]; i < end; ++i)
+      for (int k = out.row[i]; k < out.row[i + 1]; ++k) {
+        const int jj = out.j[k];
+        if (jj < end) {
+          out.write[k] = jj;
+        } else {
+          out.write[k] = n + static_cast<int>(out.ghost_target.size());
+          out.ghost_target.push_back(jj);
+        }
+      }
+    out.ghost_part[t + 1] = out.n_ghost();
+  }
+  out.ghost_apply_part.assign(threads + 1, 0);
+  auto owner = [&](int i) {
+    return static_cast<int>(std::upper_bound(out.part.begin(), out.part.end(), i) - out.part.begin()) - 1;
+  };
+  for (int target : out.ghost_target) ++out.ghost_apply_part[owner(target) + 1];
+  for (int t = 0; t < threads; ++t) out.ghost_apply_part[t + 1] += out.ghost_apply_part[t];
+  out.ghost_apply.resize(out.ghost_target.size());
+  {
+    std::vector<int> fill(out.ghost_apply_part.begin(), out.ghost_apply_part.end() - 1);
+    for (int gidx = 0; gidx < out.n_ghost(); ++gidx)
+      out.ghost_apply[fill[owner(out.ghost_target[gidx])]++] = gidx;
+  }
+
+  out.wall.clear();
+  out.wall_part.assign(threads + 1, 0);
+  if (floor_wall) {
+    for (int i = 0; i < nf; ++i)
+      if (zr[i] < p.radius[i] + skin) out.wall.push_back(i);
+    // wall is sorted by row, so each thread's candidates form one block.
+    for (int t = 0; t < threads; ++t)
+      out.wall_part[t + 1] = static_cast<int>(
+          std::lower_bound(out.wall.begin(), out.wall.end(), out.part[t + 1]) - out.wall.begin());
+  }
+}
+
+}  // namespace sift::dem

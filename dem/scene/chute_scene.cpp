@@ -1,0 +1,146 @@
+#include "sift/dem/scene/chute_scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace sift::dem {
+namespace {
+
+// Sphere (or disc) centres in a periodic-in-x,y box, binned for random sequential addition.
+class PlacementGrid {
+ public:
+  PlacementGrid(double length, double width, double z0, double cell)
+      : lx_(length), ly_(width), z0_(z0) {
+    nx_ = std::max(1, static_cast<int>(length / cell));
+    ny_ = std::max(1, static_cast<int>(width / cell));
+    cx_ = length / nx_;
+    cy_ = width / ny_;
+    cz_ = cell;
+  }
+
+  // True if a sphere of radius a at p overlaps none of the spheres placed so far.
+  bool free(const Eigen::Vector3d& p, double a) const {
+    const int ix = cell_x(p.x()), iy = cell_y(p.y()), iz = cell_z(p.z());
+    for (int dz = -1; dz <= 1; ++dz) {
+      const int kz = iz + dz;
+      if (kz < 0 || kz >= static_cast<int>(cells_.size() / (nx_ * ny_))) continue;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int kx = (ix + dx + nx_) % nx_, ky = (iy + dy + ny_) % ny_;
+          for (int k : cells_[(kz * ny_ + ky) * nx_ + kx]) {
+            double ddx = p.x() - pos_[k].x(), ddy = p.y() - pos_[k].y();
+            ddx -= lx_ * std::round(ddx / lx_);
+            ddy -= ly_ * std::round(ddy / ly_);
+            const double ddz = p.z() - pos_[k].z();
+            const double s = a + rad_[k];
+            if (ddx * ddx + ddy * ddy + ddz * ddz < s * s) return false;
+          }
+        }
+    }
+    return true;
+  }
+
+  void add(const Eigen::Vector3d& p, double a) {
+    const int iz = cell_z(p.z());
+    const std::size_t need = static_cast<std::size_t>(iz + 1) * nx_ * ny_;
+    if (cells_.size() < need) cells_.resize(need);
+    cells_[(iz * ny_ + cell_y(p.y())) * nx_ + cell_x(p.x())].push_back(static_cast<int>(pos_.size()));
+    pos_.push_back(p);
+    rad_.push_back(a);
+  }
+
+ private:
+  int cell_x(double x) const { return std::clamp(static_cast<int>(x / cx_), 0, nx_ - 1); }
+  int cell_y(double y) const { return std::clamp(static_cast<int>(y / cy_), 0, ny_ - 1); }
+  int cell_z(double z) const { return std::max(0, static_cast<int>((z - z0_) / cz_)); }
+
+  double lx_, ly_, z0_, cx_ = 1, cy_ = 1, cz_ = 1;
+  int nx_ = 1, ny_ = 1;
+  std::vector<std::vector<int>> cells_;
+  std::vector<Eigen::Vector3d> pos_;
+  std::vector<double> rad_;
+};
+
+}  // namespace
+
+Scene make_chute_scene(const DemParams& p, Rng& rng) {
+  if (p.n_small < 0 || p.n_large < 0) throw std::invalid_argument("particle counts must be >= 0");
+  if (!(p.size_ratio >= 1.0)) throw std::invalid_argument("size_ratio must be >= 1");
+  if (!(p.base_coverage > 0.0 && p.base_coverage <= 1.0))
+    throw std::invalid_argument("base_coverage must be in (0, 1]");
+  if (p.base_layers < 1) throw std::invalid_argument("base_layers must be >= 1");
+  if (!(p.fill_fraction > 0.0 && p.fill_fraction <= 0.35))
+    throw std::invalid_argument("fill_fraction must be in (0, 0.35] (random sequential addition)");
+
+  Scene s;
+  s.length = p.length;
+  s.width = p.width;
+  const double th = p.angle_deg * M_PI / 180.0;
+  s.gravity = Eigen::Vector3d(std::sin(th), 0.0, -std::cos(th));
+  s.floor_wall = true;
+  const double area = p.length * p.width;
+  const double a_s = 0.5, a_l = 0.5 * p.size_ratio;
+
+  // Base: small discs on z = 0 by RSA up to base_coverage of the jamming limit; with
+  // base_layers > 1, a disordered slab of small spheres with centres in [0, base_layers - 1]
+  // by 3D RSA at base_coverage of its jamming fraction (0.38, Torquato et al. 2006).
+  std::vector<Eigen::Vector3d> base;
+  {
+    PlacementGrid grid(p.length, p.width, -0.5, 1.0);
+    const double slab = p.base_layers - 1.0;
+    const long long target =
+        p.base_layers == 1
+            ? std::llround(p.base_coverage * rsa_jamming_area_fraction * area / (M_PI / 4.0))
+            : std::llround(p.base_coverage * 0.38 * area * (slab + 1.0) / (M_PI / 6.0));
+    const long long max_attempts = 2000 * std::max<long long>(target, 1);
+    for (long long attempt = 0; attempt < max_attempts && static_cast<long long>(base.size()) < target;
+         ++attempt) {
+      const double z = slab > 0.0 ? rng.uniform(0.0, slab) : 0.0;
+      const Eigen::Vector3d c(rng.uniform(0.0, p.length), rng.uniform(0.0, p.width), z);
+      if (grid.free(c, a_s)) {
+        grid.add(c, a_s);
+        base.push_back(c);
+      }
+    }
+  }
+  double base_top = 0.0;
+  for (const auto& b : base) base_top = std::max(base_top, b.z());
+
+  // Flowing particles: 3D RSA at fill_fraction in a layer starting just clear of the base; the
+  // large ones go in first (they are the harder to fit), the layer grows if RSA stalls.
+  const double v_flow = p.n_small * M_PI / 6.0 + p.n_large * M_PI / 6.0 * std::pow(p.size_ratio, 3);
+  const double z_lo = base_top + a_s + a_l + 1e-3;
+  double height = std::max(v_flow / (p.fill_fraction * area), 2.0 * a_l);
+  PlacementGrid grid(p.length, p.width, z_lo - a_l, 2.0 * a_l);
+  auto place = [&](int count, double a) {
+    std::vector<Eigen::Vector3d> out;
+    out.reserve(count);
+    while (static_cast<int>(out.size()) < count) {
+      bool placed = false;
+      for (int attempt = 0; attempt < 20000 && !placed; ++attempt) {
+        const Eigen::Vector3d c(rng.uniform(0.0, p.length), rng.uniform(0.0, p.width),
+                                z_lo + rng.uniform(0.0, height));
+        if (grid.free(c, a)) {
+          grid.add(c, a);
+          out.push_back(c);
+          placed = true;
+        }
+      }
+      if (!placed) height *= 1.1;
+    }
+    return out;
+  };
+  const auto large = place(p.n_large, a_l);
+  const auto small = place(p.n_small, a_s);
+
+  for (const auto& c : small) s.position.push_back(c), s.species.push_back(0);
+  for (const auto& c : large) s.position.push_back(c), s.species.push_back(1);
+  for (const auto& c : base) s.position.push_back(c), s.species.push_back(2);
+  s.velocity.assign(s.position.size(), Eigen::Vector3d::Zero());
+  s.omega.assign(s.position.size(), Eigen::Vector3d::Zero());
+  return s;
+}
+
+}  // namespace sift::dem

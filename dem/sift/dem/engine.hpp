@@ -1,0 +1,155 @@
+#pragma once
+// The DEM engine: spheres with rotation under tilted gravity in a box periodic in x and y, on a
+// base of fixed particles and a flat floor wall at z = 0 (DESIGN §2). Built from DemParams
+// (the chute scene, deterministic from the seed) or from an explicit Scene (tests).
+//
+// Public particle indices ("ids") are those of the Scene: flowing small, flowing large, base.
+// Internally the flowing particles are re-sorted by cell at each neighbour-list rebuild; every
+// accessor below speaks ids. Results are bitwise deterministic for a given thread count.
+//
+// Failures throw sift::SimulationError{t, step, particle id, what}: a non-finite state, an overlap
+// above 10% of the smaller diameter, a flowing particle below the floor.
+#include "sift/dem/contact/linear_spring_dashpot.hpp"
+#include "sift/dem/contact/pair_params.hpp"
+#include "sift/dem/dem_params.hpp"
+#include "sift/dem/neighbor/neighbor_list.hpp"
+#include "sift/dem/particles.hpp"
+#include "sift/dem/rng.hpp"
+#include "sift/dem/scene/scene.hpp"
+#include "sift/dem/state.hpp"
+#include "sift/error.hpp"
+
+#include <Eigen/Core>
+#include <stdexcept>
+#include <vector>
+
+namespace sift::dem {
+
+class Engine {
+ public:
+  using Law = LinearSpringDashpot;
+  static constexpr int floor_wall_id = -1;
+
+  explicit Engine(const DemParams& params);
+  Engine(const DemParams& params, const Scene& scene);
+
+  void step();
+  void advance(long long n);
+
+  double time() const { return t_; }
+  long long step_count() const { return step_; }
+  double dt() const { return dt_; }
+  long long rebuild_count() const { return rebuilds_; }
+
+  int n_particles() const { return static_cast<int>(p_.size()); }
+  int n_flow() const { return p_.n_flow; }
+  int n_base() const { return p_.n_base(); }
+  double length() const { return box_.length; }
+  double width() const { return box_.width; }
+  Eigen::Vector3d gravity() const { return gravity_; }
+  const DemParams& params() const { return params_; }
+  const PairTable& pair_table() const { return table_; }
+  // Internal-order particle data (p.id[k] is the id of internal particle k), and the lists.
+  const Particles& particles() const { return p_; }
+  const NeighborList& neighbor_list() const { return nl_; }
+
+  // Per-particle data in id order.
+  std::vector<Eigen::Vector3d> positions() const;
+  std::vector<Eigen::Vector3d> velocities() const;
+  std::vector<Eigen::Vector3d> angular_velocities() const;
+  std::vector<Eigen::Vector3d> forces() const;  // total: contacts + gravity
+  std::vector<double> radii() const { return radius_by_id_; }
+  std::vector<double> masses() const { return mass_by_id_; }
+  std::vector<int> species() const { return species_by_id_; }
+
+  // Contact listing needs the forces of the last step kept per contact. Recording is on by
+  // default (it costs a few stores a contact, 1-4% of a step); switch it off for runs that never
+  // list contacts. Switching it on takes effect from the next step.
+  void set_record_contacts(bool on);
+  bool contacts_recorded() const { return recorded_; }
+
+  // Calls f(i, j, force_on_i_from_j, contact_point) once per touching pair of the current state,
+  // ids for i and j, j == floor_wall_id for the floor wall; i is always a flowing particle.
+  // Throws std::logic_error if the last force evaluation was not recorded (recording off, or no
+  // step taken since restore_state).
+  template <class F>
+  void for_each_contact(F&& f) const;
+
+  State save_state() const;
+  void restore_state(const State& s);
+
+ private:
+  void rebuild();
+  void build_lists_and_extend();
+  template <bool Record>
+  void compute_forces();
+  template <bool Record>
+  void advance_impl(long long n);
+  template <bool Record>
+  double force_phase(int thread);
+  void ghost_phase(int thread);
+  void check_state(double worst_move) const;
+  [[noreturn]] void throw_overlap() const;
+
+  DemParams params_;
+  PairTable table_;
+  Box box_;
+  Eigen::Vector3d gravity_;
+  bool floor_wall_ = true;
+  double dt_ = 0, skin_ = 0, cutoff_ = 0;
+  int threads_ = 1;
+
+  Particles p_;
+  NeighborList nl_;
+  std::vector<double> xr_, yr_, zr_;        // positions at the last build, internal order
+  std::vector<double> wxi_x_, wxi_y_, wxi_z_;  // floor-wall springs, per flowing particle
+  std::vector<double> radius_by_id_, mass_by_id_;
+  std::vector<int> species_by_id_;
+
+  bool record_ = true, recorded_ = false;
+  std::vector<double> rec_fx_, rec_fy_, rec_fz_, brec_fx_, brec_fy_, brec_fz_, wrec_fx_,
+      wrec_fy_, wrec_fz_;
+  std::vector<unsigned char> rec_on_, brec_on_, wrec_on_;
+
+  long long step_ = 0, rebuilds_ = 0;
+  double t_ = 0;
+  Rng rng_;
+};
+
+template <class F>
+void Engine::for_each_contact(F&& f) const {
+  if (!recorded_)
+    throw std::logic_error("Engine::for_each_contact: the last step did not record contacts "
+                           "(call set_record_contacts(true) before stepping)");
+  const double L = box_.length, W = box_.width;
+  auto point = [&](int i, int j) {
+    double dx = p_.x[i] - p_.x[j], dy = p_.y[i] - p_.y[j];
+    const double dz = p_.z[i] - p_.z[j];
+    if (dx > 0.5 * L) dx -= L; else if (dx < -0.5 * L) dx += L;
+    if (dy > 0.5 * W) dy -= W; else if (dy < -0.5 * W) dy += W;
+    const Eigen::Vector3d r(dx, dy, dz);
+    const double d = r.norm();
+    const double delta = p_.radius[i] + p_.radius[j] - d;
+    return Eigen::Vector3d(Eigen::Vector3d(p_.x[i], p_.y[i], p_.z[i]) -
+                           (p_.radius[i] - 0.5 * delta) * (r / d));
+  };
+  for (int i = 0; i < p_.n_flow; ++i) {
+    for (int k = nl_.row[i]; k < nl_.row[i + 1]; ++k)
+      if (rec_on_[k])
+        f(p_.id[i], p_.id[nl_.j[k]], Eigen::Vector3d(rec_fx_[k], rec_fy_[k], rec_fz_[k]),
+          point(i, nl_.j[k]));
+    for (int k = nl_.base_row[i]; k < nl_.base_row[i + 1]; ++k)
+      if (brec_on_[k])
+        f(p_.id[i], p_.id[nl_.base_j[k]], Eigen::Vector3d(brec_fx_[k], brec_fy_[k], brec_fz_[k]),
+          point(i, nl_.base_j[k]));
+  }
+  for (std::size_t k = 0; k < nl_.wall.size(); ++k) {
+    if (!wrec_on_[k]) continue;
+    const int i = nl_.wall[k];
+    const double delta = p_.radius[i] - p_.z[i];
+    f(p_.id[i], floor_wall_id, Eigen::Vector3d(wrec_fx_[k], wrec_fy_[k], wrec_fz_[k]),
+      Eigen::Vector3d(p_.x[i], p_.y[i], -0.5 * delta));
+  }
+}
+
+}  // namespace sift::dem

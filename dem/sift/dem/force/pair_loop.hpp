@@ -1,0 +1,219 @@
+#pragma once
+// The contact loops: one templated loop over a Verlet-list row for particle-particle contacts
+// (flowing partners, with reaction; base partners, fixed), and one over floor-wall candidates.
+// The law is a template parameter, so there is no per-contact virtual call; pointers are hoisted
+// into ForceView; the squared-distance test comes first; nothing in the loop throws: the worst
+// overlap is returned and checked by the caller.
+#include "sift/dem/contact/pair_params.hpp"
+#include "sift/dem/neighbor/neighbor_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace sift::dem {
+
+struct ForceView {
+  const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *a;
+  const int* s;
+  double *fx, *fy, *fz, *tx, *ty, *tz;  // extended by the ghost entries
+  double length, width, dt;
+  const PairTable* table;
+};
+
+// Per-slot copy of the last contact forces, for listing contacts (only when recording).
+struct SlotRecord {
+  double *fx, *fy, *fz;
+  unsigned char* on;
+};
+
+// Contact forces of rows [begin, end) against the partners in (row, j, write, xi). With
+// Reaction, the partner's force and torque go to write[k]; without, the partner is a fixed base
+// particle (v = w = 0) and nothing is written for it. Returns max(delta - 0.2 min(a_i, a_j)):
+// positive means an overlap above 10% of the smaller diameter.
+//
+// Contacts are processed in batches in three passes: (1) a branch-free sweep of the listed
+// partners picks the touching ones (about half, at random: a branch there would mispredict) and
+// resets the springs of the others; (2) the law runs over the batch as one SIMD loop on
+// contiguous arrays (gathers only, no stores through indices); (3) a scalar pass stores the
+// springs and adds forces and torques to both particles. The order of every sum is fixed.
+template <class Law, bool Record, bool Reaction>
+double contact_rows(const ForceView& v, int begin, int end, const int* row, const int* pj,
+                    const int* write, double* xi_x, double* xi_y, double* xi_z, SlotRecord rec) {
+  const double* __restrict x = v.x;
+  const double* __restrict y = v.y;
+  const double* __restrict z = v.z;
+  const double* __restrict vx = v.vx;
+  const double* __restrict vy = v.vy;
+  const double* __restrict vz = v.vz;
+  const double* __restrict wx = v.wx;
+  const double* __restrict wy = v.wy;
+  const double* __restrict wz = v.wz;
+  const double* __restrict a = v.a;
+  const int* __restrict s = v.s;
+  double* __restrict fx = v.fx;
+  double* __restrict fy = v.fy;
+  double* __restrict fz = v.fz;
+  double* __restrict tx = v.tx;
+  double* __restrict ty = v.ty;
+  double* __restrict tz = v.tz;
+  const PairTable& table = *v.table;
+  const double L = v.length, W = v.width, hL = 0.5 * L, hW = 0.5 * W, dt = v.dt;
+
+  // Parameters as small flat arrays, gathered by pair type inside the SIMD loop.
+  double kn[n_species * n_species], gn[n_species * n_species], kt[n_species * n_species],
+      gt[n_species * n_species], mu[n_species * n_species], ikt[n_species * n_species];
+  for (int p = 0; p < n_species; ++p)
+    for (int q = 0; q < n_species; ++q) {
+      const PairParams& pp = table(p, q);
+      const int t = p * n_species + q;
+      kn[t] = pp.kn, gn[t] = pp.gn, kt[t] = pp.kt, gt[t] = pp.gt, mu[t] = pp.mu, ikt[t] = pp.inv_kt;
+    }
+
+  constexpr int batch = 256;
+  alignas(64) int ci[batch], cj[batch], ck[batch], cp[batch];
+  alignas(64) double cdx[batch], cdy[batch], cdz[batch], cr2[batch];
+  alignas(64) double sx[batch], sy[batch], sz[batch];
+  alignas(64) double ofx[batch], ofy[batch], ofz[batch], omx[batch], omy[batch], omz[batch],
+      oli[batch], olj[batch];
+  double worst = -std::numeric_limits<double>::infinity();
+
+  int i = begin;
+  while (i < end) {
+    // Pass 1: fill the batch with the touching contacts of whole rows.
+    int n = 0;
+    for (; i < end && n + max_row <= batch; ++i) {
+      const double xi = x[i], yi = y[i], zi = z[i], ai = a[i];
+      const int si = s[i] * n_species;
+      for (int k = row[i]; k < row[i + 1]; ++k) {
+        const int j = pj[k];
+        double dx = xi - x[j], dy = yi - y[j];
+        const double dz = zi - z[j];
+        dx += dx > hL ? -L : (dx < -hL ? L : 0.0);
+        dy += dy > hW ? -W : (dy < -hW ? W : 0.0);
+        const double r2 = dx * dx + dy * dy + dz * dz;
+        const double sum = ai + a[j];
+        const bool touch = r2 < sum * sum;
+        const double keep = touch ? 1.0 : 0.0;
+        const double hx = xi_x[k] * keep, hy = xi_y[k] * keep, hz = xi_z[k] * keep;
+        xi_x[k] = hx;
+        xi_y[k] = hy;
+        xi_z[k] = hz;
+        if constexpr (Record) rec.on[k] = touch;
+        ci[n] = i, cj[n] = j, ck[n] = k, cp[n] = si + s[j];
+        cdx[n] = dx, cdy[n] = dy, cdz[n] = dz, cr2[n] = r2;
+        sx[n] = hx, sy[n] = hy, sz[n] = hz;
+        n += touch;
+      }
+    }
+
+    // Pass 2: the law over the batch.
+#pragma omp simd reduction(max : worst)
+    for (int q = 0; q < n; ++q) {
+      const int pi = ci[q], j = cj[q];
+      const double ai = a[pi], aj = a[j];
+      const double r = std::sqrt(cr2[q]), inv = 1.0 / r;
+      const double nx = cdx[q] * inv, ny = cdy[q] * inv, nz = cdz[q] * inv;
+      const double delta = ai + aj - r;
+      const double li = ai - 0.5 * delta, lj = aj - 0.5 * delta;
+      double ox = li * wx[pi], oy = li * wy[pi], oz = li * wz[pi];
+      double rvx = vx[pi], rvy = vy[pi], rvz = vz[pi];
+      if constexpr (Reaction) {
+        ox += lj * wx[j];
+        oy += lj * wy[j];
+        oz += lj * wz[j];
+        rvx -= vx[j];
+        rvy -= vy[j];
+        rvz -= vz[j];
+      }
+      rvx -= oy * nz - oz * ny;
+      rvy -= oz * nx - ox * nz;
+      rvz -= ox * ny - oy * nx;
+      const int t = cp[q];
+      const PairParams pp{kn[t], gn[t], kt[t], gt[t], mu[t], ikt[t]};
+      double ftx, fty, ftz;
+      double hx = sx[q], hy = sy[q], hz = sz[q];
+      const double fn =
+          Law::evaluate(pp, delta, nx, ny, nz, rvx, rvy, rvz, hx, hy, hz, dt, ftx, fty, ftz);
+      sx[q] = hx, sy[q] = hy, sz[q] = hz;
+      ofx[q] = fn * nx + ftx;
+      ofy[q] = fn * ny + fty;
+      ofz[q] = fn * nz + ftz;
+      omx[q] = ny * ftz - nz * fty;
+      omy[q] = nz * ftx - nx * ftz;
+      omz[q] = nx * fty - ny * ftx;
+      oli[q] = li;
+      olj[q] = lj;
+      worst = std::max(worst, delta - 0.2 * std::min(ai, aj));
+    }
+
+    // Pass 3: springs back, forces and torques onto both particles.
+    for (int q = 0; q < n; ++q) {
+      const int k = ck[q], pi = ci[q];
+      xi_x[k] = sx[q];
+      xi_y[k] = sy[q];
+      xi_z[k] = sz[q];
+      fx[pi] += ofx[q];
+      fy[pi] += ofy[q];
+      fz[pi] += ofz[q];
+      tx[pi] -= oli[q] * omx[q];
+      ty[pi] -= oli[q] * omy[q];
+      tz[pi] -= oli[q] * omz[q];
+      if constexpr (Reaction) {
+        const int w = write[k];
+        fx[w] -= ofx[q];
+        fy[w] -= ofy[q];
+        fz[w] -= ofz[q];
+        tx[w] -= olj[q] * omx[q];
+        ty[w] -= olj[q] * omy[q];
+        tz[w] -= olj[q] * omz[q];
+      }
+      if constexpr (Record) {
+        rec.fx[k] = ofx[q];
+        rec.fy[k] = ofy[q];
+        rec.fz[k] = ofz[q];
+      }
+    }
+  }
+  return worst;
+}
+
+// Contacts with the flat floor wall z = 0 (at rest) for the candidates cand[begin, end); the
+// spring of candidate k is (xi_x[k], ...), indexed by particle. n = e_z, delta = a_i - z_i.
+template <class Law, bool Record>
+double wall_contacts(const ForceView& v, const int* cand, int begin, int end, double* xi_x,
+                     double* xi_y, double* xi_z, SlotRecord rec) {
+  const PairTable& table = *v.table;
+  double worst = -std::numeric_limits<double>::infinity();
+  for (int k = begin; k < end; ++k) {
+    const int i = cand[k];
+    const double ai = v.a[i], delta = ai - v.z[i];
+    if (delta <= 0.0) {
+      xi_x[i] = xi_y[i] = xi_z[i] = 0.0;
+      if constexpr (Record) rec.on[k] = 0;
+      continue;
+    }
+    const double li = ai - 0.5 * delta;
+    // v = v_i - l_i w_i x e_z = v_i - l_i (w_y, -w_x, 0)
+    const double rvx = v.vx[i] - li * v.wy[i], rvy = v.vy[i] + li * v.wx[i], rvz = v.vz[i];
+    double ftx, fty, ftz;
+    const double fn = Law::evaluate(table(v.s[i], Species::wall), delta, 0.0, 0.0, 1.0, rvx, rvy, rvz,
+                                    xi_x[i], xi_y[i], xi_z[i], v.dt, ftx, fty, ftz);
+    // torque -l_i e_z x f_t = -l_i (-f_ty, f_tx, 0)
+    v.fx[i] += ftx;
+    v.fy[i] += fty;
+    v.fz[i] += fn + ftz;
+    v.tx[i] += li * fty;
+    v.ty[i] -= li * ftx;
+    worst = std::max(worst, delta - 0.2 * ai);
+    if constexpr (Record) {
+      rec.fx[k] = ftx;
+      rec.fy[k] = fty;
+      rec.fz[k] = fn + ftz;
+      rec.on[k] = 1;
+    }
+  }
+  return worst;
+}
+
+}  // namespace sift::dem

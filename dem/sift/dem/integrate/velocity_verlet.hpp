@@ -1,0 +1,21 @@
+#pragma once
+// Velocity Verlet for translation and rotation of spheres (symplectic, second order):
+//   v(t + dt/2) = v(t) + dt/2 F(t)/m,          w(t + dt/2) = w(t) + dt/2 T(t)/I,
+//   x(t + dt)   = x(t) + dt v(t + dt/2),
+//   F(t + dt), T(t + dt) from x(t + dt) and the half-step velocities (the dashpots see those),
+//   v(t + dt)   = v(t + dt/2) + dt/2 F(t + dt)/m,  likewise w.
+// Spheres need no orientation: contacts only see w through the surface velocity.
+#include "sift/dem/particles.hpp"
+
+namespace sift::dem {
+
+// v += h F/m and w += h T/I for particles [begin, end).
+void kick(Particles& p, int begin, int end, double h);
+
+// The opening half of a step, fused: v += h F/m, w += h T/I, then x += dt v, for [begin, end);
+// returns the largest squared displacement from the reference positions (xr, yr, zr), or +inf
+// if some position is not finite.
+double kick_drift(Particles& p, const double* xr, const double* yr, const double* zr, int begin,
+                  int end, double h, double dt);
+
+}  // namespace sift::dem

@@ -1,0 +1,46 @@
+#pragma once
+// Linked cells over the box: periodic in x and y, open in z (the grid spans the particles'
+// current z range). Cells are at least as wide as the largest pair cutoff, so every neighbour
+// of a particle lies in its own or an adjacent cell.
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace sift::dem {
+
+struct CellGrid {
+  int nx = 1, ny = 1, nz = 1;
+  double cx = 1, cy = 1, cz = 1, z0 = 0;
+
+  static CellGrid fit(double length, double width, double z_min, double z_max, double cutoff) {
+    CellGrid g;
+    g.nx = std::max(1, static_cast<int>(length / cutoff));
+    g.ny = std::max(1, static_cast<int>(width / cutoff));
+    g.cx = length / g.nx;
+    g.cy = width / g.ny;
+    g.cz = cutoff;
+    g.z0 = z_min;
+    g.nz = std::max(1, static_cast<int>((z_max - z_min) / cutoff) + 1);
+    return g;
+  }
+  int size() const { return nx * ny * nz; }
+  // x, y already wrapped into the box.
+  int cell(double x, double y, double z) const {
+    const int ix = std::clamp(static_cast<int>(x / cx), 0, nx - 1);
+    const int iy = std::clamp(static_cast<int>(y / cy), 0, ny - 1);
+    const int iz = std::clamp(static_cast<int>((z - z0) / cz), 0, nz - 1);
+    return (iz * ny + iy) * nx + ix;  // x fastest: the long chute axis sorts last
+  }
+  // The distinct cells in x (or y) adjacent to index i: with fewer than 3 cells in a periodic
+  // direction, -1 and +1 are the same cell and must be visited once.
+  static int adjacent(int i, int n, int out[3]) {
+    int m = 0;
+    for (int d = -1; d <= 1; ++d) {
+      const int k = ((i + d) % n + n) % n;
+      if (std::find(out, out + m, k) == out + m) out[m++] = k;
+    }
+    return m;
+  }
+};
+
+}  // namespace sift::dem

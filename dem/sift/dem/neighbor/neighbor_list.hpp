@@ -1,0 +1,64 @@
+#pragma once
+// Verlet neighbour lists with a skin, built from linked cells and kept until some particle has
+// moved more than skin/2 since the build (then no pair can have closed the gap unseen).
+//
+// Two lists, both with rows over the flowing particles (internal order):
+//  - pairs: the half list of flowing partners j > i, with their tangential springs;
+//  - base:  the fixed base partners of i, with their springs (base-base pairs never exist).
+// Springs live in flat arrays parallel to the partner index, so the pair loop streams them.
+//
+// Threads own contiguous row ranges [part[t], part[t+1]) balanced by slot counts. The force on
+// the partner j of a pair goes to j itself when j is in the same range (the row owner is the
+// only writer there), otherwise to a ghost entry of the owning thread's private block; after the
+// loop every thread adds the ghosts aimed at its own range in ghost order. Sums therefore happen
+// in a fixed order for a given thread count: results are bitwise deterministic, with no atomics.
+#include "sift/dem/neighbor/cell_grid.hpp"
+
+#include <vector>
+
+namespace sift::dem {
+
+struct Particles;
+
+// Rows longer than this are refused when the list is built: even at the densest packing a
+// particle has far fewer partners within d_l + skin; more means the packing has collapsed.
+inline constexpr int max_row = 96;
+
+struct NeighborList {
+  // Flowing-flowing half list.
+  std::vector<int> row;         // n_flow + 1
+  std::vector<int> j;           // partner, internal index
+  std::vector<int> write;       // where the partner's reaction goes: j, or n_total + ghost
+  std::vector<double> xi_x, xi_y, xi_z;
+  // Flowing-base list.
+  std::vector<int> base_row;    // n_flow + 1
+  std::vector<int> base_j;
+  std::vector<double> bxi_x, bxi_y, bxi_z;
+  // Flowing particles that may touch the floor wall before the next build (z < a + skin).
+  std::vector<int> wall;
+  std::vector<int> wall_part;   // threads + 1 offsets into wall
+  // Threads and ghosts.
+  std::vector<int> part;        // threads + 1 row boundaries
+  std::vector<int> ghost_target;       // per ghost entry: the particle it belongs to
+  std::vector<int> ghost_part;         // threads + 1: each thread's own block of ghost entries
+  std::vector<int> ghost_apply;        // ghost entries grouped by the target's owning thread
+  std::vector<int> ghost_apply_part;   // threads + 1 offsets into ghost_apply
+
+  int n_ghost() const { return static_cast<int>(ghost_target.size()); }
+  std::size_t n_slots() const { return j.size(); }
+};
+
+struct Box {
+  double length = 1, width = 1;
+};
+
+// Sort key for spatial reordering: each flowing particle's cell in a grid of the given cutoff.
+// Returns the permutation (new position k holds old particle perm[k]) by counting sort, stable.
+std::vector<int> cell_order(const Particles& p, Box box, double cutoff);
+
+// Build both lists from the reference positions (xr, yr, zr: wrapped, internal order). Springs are
+// zeroed; the caller transfers history afterwards.
+void build_neighbor_list(const Particles& p, const double* xr, const double* yr, const double* zr,
+                         Box box, double skin, bool floor_wall, int threads, NeighborList& out);
+
+}  // namespace sift::dem

@@ -1,0 +1,153 @@
+// Monodisperse chute flow on a rough base (Silbert et al., PRE 64 (2001) 051302): at theta = 24
+// deg, mu = 0.5, r_c = 0.88, t_c = 0.005 a layer about 20 d deep reaches a steady flow with bulk
+// volume fraction 0.55-0.60 and the Bagnold velocity profile u_s - u(z) ~ (h - z)^{3/2}.
+#include "dem/dem_test_util.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+using namespace sift::dem;
+
+namespace {
+
+// z-binned profiles of one snapshot: exact sphere-slab volume per bin (solid fraction) and the
+// mean downslope velocity of the centres in the bin.
+struct Profile {
+  double dz = 0.5;
+  std::vector<double> phi, u_sum, count;
+  explicit Profile(int nbins) : phi(nbins, 0.0), u_sum(nbins, 0.0), count(nbins, 0.0) {}
+
+  void add(const Engine& e) {
+    const auto x = e.positions();
+    const auto v = e.velocities();
+    const auto a = e.radii();
+    const auto sp = e.species();
+    const double area = e.length() * e.width();
+    const int nb = static_cast<int>(phi.size());
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      if (sp[k] == 2) continue;
+      const double zc = x[k].z(), r = a[k];
+      // Volume of the sphere between z1 and z2: pi [r^2 s - s^3/3] evaluated at s = z - zc.
+      auto cap = [&](double s) {
+        s = std::clamp(s, -r, r);
+        return M_PI * (r * r * s - s * s * s / 3.0);
+      };
+      for (int b = std::max(0, int((zc - r) / dz)); b <= std::min(nb - 1, int((zc + r) / dz)); ++b)
+        phi[b] += (cap((b + 1) * dz - zc) - cap(b * dz - zc)) / (area * dz);
+      const int b = int(zc / dz);
+      if (b >= 0 && b < nb) {
+        u_sum[b] += v[k].x();
+        count[b] += 1.0;
+      }
+    }
+  }
+};
+
+}  // namespace
+
+TEST_CASE("Silbert chute: steady Bagnold flow with bulk volume fraction 0.55-0.60",
+          "[dem][chute][slow]") {
+  DemParams p;
+  // As cheap as the physics allows: a 10 x 5 periodic base (Silbert used 20 x 10; the flow is
+  // uniform in x and y, so the box only needs to hold the contact network), 20 d deep at
+  // phi ~ 0.58, and dt = t_c/10 (the largest step the engine accepts; the Bagnold rheology does
+  // not depend on resolving the collision finer). Steady flow takes t ~ 150 to develop.
+  p.n_small = 1108;
+  p.n_large = 0;
+  p.size_ratio = 1.0;
+  p.length = 10.0;
+  p.width = 5.0;
+  p.angle_deg = 24.0;
+  p.friction = 0.5;
+  p.restitution = 0.88;
+  p.contact_time = 0.005;
+  p.tangential_damping_ratio = 0.0;  // Silbert et al.: gamma_t = 0
+  p.time_step = p.contact_time / 10.0;
+  p.fill_fraction = 0.35;
+  p.threads = 1;  // ctest may run tests side by side on the 2 CI cores
+  p.seed = 3;
+  Engine e(p);
+
+  auto mean_u = [&] {
+    double s = 0;
+    int n = 0;
+    const auto v = e.velocities();
+    const auto sp = e.species();
+    for (std::size_t k = 0; k < v.size(); ++k)
+      if (sp[k] != 2) s += v[k].x(), ++n;
+    return s / n;
+  };
+
+  const double t_settle = 150.0, t_window = 20.0, sample = 0.5;
+  const long long steps_per_sample = std::llround(sample / p.time_step);
+  e.advance(std::llround(t_settle / p.time_step));
+  // Two consecutive windows: the flow is steady if the mean velocity changes little.
+  std::vector<double> u_windows;
+  Profile prof(80);
+  for (int w = 0; w < 2; ++w) {
+    double u = 0;
+    int n = 0;
+    for (double t = 0; t < t_window - 1e-9; t += sample) {
+      e.advance(steps_per_sample);
+      u += mean_u(), ++n;
+      if (w == 1) prof.add(e);
+    }
+    u_windows.push_back(u / n);
+  }
+  const int samples = static_cast<int>(t_window / sample);
+  for (auto& f : prof.phi) f /= samples;
+
+  // Flow height: where the solid fraction falls below half its bulk value.
+  double bulk = 0;
+  int nbulk = 0;
+  for (int b = int(4.0 / prof.dz); b < int(14.0 / prof.dz); ++b) bulk += prof.phi[b], ++nbulk;
+  bulk /= nbulk;
+  double h = 0;
+  for (int b = int(4.0 / prof.dz); b < int(prof.phi.size()); ++b)
+    if (prof.phi[b] < 0.5 * bulk) {
+      h = b * prof.dz;
+      break;
+    }
+
+  // Fit u = c0 - c1 (h - z)^alpha over the bulk (3 d clear of base and surface): linear least
+  // squares in (c0, c1) for each alpha on a fine grid, keep the best.
+  std::vector<double> z, u;
+  for (int b = 0; b < int(prof.phi.size()); ++b) {
+    const double zc = (b + 0.5) * prof.dz;
+    if (zc > 3.0 && zc < h - 3.0 && prof.count[b] > 0) {
+      z.push_back(zc);
+      u.push_back(prof.u_sum[b] / prof.count[b]);
+    }
+  }
+  double best_alpha = 0, best_res = HUGE_VAL;
+  for (double alpha = 0.5; alpha <= 3.0; alpha += 0.005) {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    const double n = static_cast<double>(z.size());
+    for (std::size_t k = 0; k < z.size(); ++k) {
+      const double xk = std::pow(h - z[k], alpha);
+      sx += xk, sy += u[k], sxx += xk * xk, sxy += xk * u[k];
+    }
+    const double c1 = (n * sxy - sx * sy) / (n * sxx - sx * sx), c0 = (sy - c1 * sx) / n;
+    double res = 0;
+    for (std::size_t k = 0; k < z.size(); ++k) res += std::pow(u[k] - c0 - c1 * std::pow(h - z[k], alpha), 2);
+    if (res < best_res) best_res = res, best_alpha = alpha;
+  }
+
+  INFO("mean u over windows: " << u_windows[0] << ", " << u_windows[1] << "; bulk phi " << bulk
+                               << "; h " << h << "; fitted exponent " << best_alpha << " over "
+                               << z.size() << " bins; rebuilds " << e.rebuild_count());
+  for (int b = 0; b < int(prof.phi.size()); b += 2)
+    UNSCOPED_INFO("z " << (b + 0.5) * prof.dz << " phi " << prof.phi[b] << " u "
+                       << (prof.count[b] > 0 ? prof.u_sum[b] / prof.count[b] : 0.0));
+  CHECK(u_windows[1] > 1.0);  // it flows
+  CHECK(std::fabs(u_windows[1] - u_windows[0]) < 0.05 * u_windows[1]);
+  CHECK(bulk > 0.55);
+  CHECK(bulk < 0.60);
+  CHECK(h > 15.0);
+  CHECK(best_alpha == Approx(1.5).margin(0.2));
+  WARN("Silbert chute: bulk phi " << bulk << ", h " << h << ", Bagnold exponent " << best_alpha
+                                  << ", mean u " << u_windows[1]);
+}
