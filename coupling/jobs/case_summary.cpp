@@ -24,11 +24,13 @@ std::string case_summary(const Case& c) {
   s += fmt::format("# dem: {} small + {} large flowing, dt = t_c/{:.4g} = {:.4g} (scaled), "
                    "{:.4g} steps, k_n(small-small) = {:.4g}\n",
                    d.n_small, d.n_large, d.contact_time / d.time_step, d.time_step, steps, kn);
-  // Rough cost: the engine's measured throughput is about 1e7 particle-steps/s per core
-  // (docs/performance.md); the base adds about one particle per flowing-layer area.
-  const double base = d.length * d.width * 1.0;
+  // Rough cost from the engine's measured throughput on the paper scene (docs/performance.md):
+  // 1.86e7 particle-steps/s on one thread, 2.98e7 on two (so about 0.6 of a core per extra
+  // thread); the monolayer base adds about 0.7 particles per unit of base area.
+  const double base = 0.7 * d.length * d.width * d.base_layers;
   const double particle_steps = (d.n_small + d.n_large + base) * steps;
-  const double seconds = particle_steps / (1.0e7 * std::max(1, d.threads) * 0.9);
+  const double rate = 1.86e7 * (1.0 + 0.6 * (std::max(1, d.threads) - 1));
+  const double seconds = particle_steps / rate;
   s += fmt::format("# estimated DEM wall time: {:.3g} s on {} thread(s)\n", seconds, d.threads);
   return s;
 }

@@ -35,10 +35,10 @@ int run_cg_job(const std::string& run_file, const std::vector<std::string>& sets
   progress.begin("cg", 0, static_cast<double>(names.size()), " frames");
   long used = 0;
   for (std::size_t k = 0; k < names.size(); ++k) {
-    const Frame f = read_frame(src, names[k], c.units.length(), c.units.time(), c.units.mass());
-    if (f.contacts.empty() && f.size() > 0)
+    if (!src.exists("dem/frames/" + names[k] + "/contacts"))
       throw IoError(run_file, "/dem/frames/" + names[k] + "/contacts",
                     "frame has no contacts (run with output.contacts = true)");
+    const Frame f = read_frame(src, names[k], c.units.length(), c.units.time(), c.units.mass());
     if (acc.wants(f.t)) {
       acc.add(f);
       ++used;

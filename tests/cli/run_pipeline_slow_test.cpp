@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <thread>
@@ -54,6 +55,32 @@ TEST_CASE("sift run on the quick case writes every output and the large particle
   const auto fit = root.open_group("fit");
   CHECK(std::isfinite(fit.attr_double("q_eq9")));
   CHECK(fit.attr_double("q_com") > 0);
+  // Steady window: the time-averaged sigma_zz is lithostatic, int_z^inf rho g cos(theta) dz',
+  // within its standard error at every node, down through the base (extended stress).
+  {
+    sift::h5::Dims dims;
+    const auto steady = root.read_double("cg/steady");
+    const std::size_t k = steady.size() - 1;
+    REQUIRE(steady[k] == 1.0);
+    const auto z = root.read_double("cg/z");
+    const auto rho = root.read_double("cg/rho", &dims);
+    const auto stress = root.read_double("cg/stress");
+    const auto stress_se = root.read_double("cg/stress_se");
+    const std::size_t nz = z.size();
+    const double g_cos = std::cos(24.0 * M_PI / 180.0);  // quick.toml's angle
+    std::vector<double> P(nz, 0.0);
+    for (std::size_t i = nz - 1; i-- > 0;)
+      P[i] = P[i + 1] + 0.5 * (rho[k * nz + i] + rho[k * nz + i + 1]) * (z[i + 1] - z[i]) * g_cos;
+    int checked = 0;
+    for (std::size_t i = 0; i < nz; ++i) {
+      const double s = stress[(k * nz + i) * 9 + 8], se = stress_se[(k * nz + i) * 9 + 8];
+      INFO("z = " << z[i] << ": sigma_zz " << s << ", lithostatic " << P[i] << ", se " << se);
+      CHECK(std::abs(s - P[i]) <= 3 * se + 1e-3 * P[0]);
+      checked += P[i] > 0.5 * P[0];
+    }
+    CHECK(z.front() < 0);  // the profile reaches below the base, where sigma_zz = weight / A
+    CHECK(checked > 20);
+  }
   const fs::path report = dir / "quick_report";
   CHECK(fs::exists(report / "summary.md"));
   CHECK(fs::exists(report / "phi_history.png"));
@@ -62,11 +89,48 @@ TEST_CASE("sift run on the quick case writes every output and the large particle
   fs::remove_all(dir);
 }
 
+TEST_CASE("sift cg on stored frames reproduces the run's own coarse-graining", "[slow][pipeline]") {
+  const fs::path dir = scratch("recg");
+  // Frames at every coarse-graining sample, so that both see the same samples.
+  const std::string opts = " --set dem.t_end=12 --set cg.steady_window=[8,12] "
+                           "--set cg.windows.length=2 --set cg.windows.stop=10 "
+                           "--set output.frames_interval=0.1 --set output.contacts=true -q";
+  const std::string run = (dir / "run.h5").string(), again = (dir / "again.h5").string();
+  const auto r = run_sift("run " + case_path("quick.toml") + " -o " + run + opts);
+  INFO(r.output);
+  REQUIRE(fs::exists(run));
+  CHECK(fs::exists(dir / "run.xdmf"));
+  const auto rc = run_sift("cg " + run + " -o " + again);
+  INFO(rc.output);
+  REQUIRE(rc.status == 0);
+  sift::h5::File fa(run, sift::h5::File::Mode::read_only), fb(again, sift::h5::File::Mode::read_only);
+  CHECK(fa.root().read_double("cg/samples") == fb.root().read_double("cg/samples"));
+  for (const char* obj : {"cg/rho_l", "cg/velocity_s", "cg/stress", "cg/contact_stress_l", "cg/beta_l",
+                          "cg/kinetic_stress_s"}) {
+    INFO(obj);
+    const auto a = fa.root().read_double(obj), b = fb.root().read_double(obj);
+    REQUIRE(a.size() == b.size());
+    double scale = 0, diff = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      scale = std::max(scale, std::abs(a[i]));
+      diff = std::max(diff, std::abs(a[i] - b[i]));
+    }
+    CHECK(diff <= 1e-12 * scale);
+  }
+  // another kernel from the same frames, without rerunning the DEM
+  const auto rg = run_sift("cg " + run + " -o " + (dir / "gauss.h5").string() + " --set cg.kernel=gauss");
+  CHECK(rg.status == 0);
+  const auto bad = run_sift("cg " + run + " -o " + (dir / "x.h5").string() + " --set dem.angle=20");
+  CHECK(bad.status == 2);
+  fs::remove_all(dir);
+}
+
 TEST_CASE("an interrupted run resumed from its checkpoint matches an uninterrupted one", "[slow][pipeline]") {
   const fs::path dir = scratch("resume");
-  const std::string opts = " --set dem.t_end=80 --set cg.steady_window=[60,80] "
-                           "--set cg.windows.length=5 --set cg.windows.stop=75 "
-                           "--set output.frames_interval=10 --set output.contacts=true -q";
+  const std::string opts = " --set dem.t_end=160 --set cg.steady_window=[120,160] "
+                           "--set cg.windows.length=10 --set cg.windows.stop=150 "
+                           "--set output.frames_interval=20 --set output.contacts=true "
+                           "--set output.checkpoint_interval=0.5 -q";
   const std::string a = (dir / "a.h5").string(), b = (dir / "b.h5").string();
   const auto ra = run_sift("run " + case_path("quick.toml") + " -o " + a + opts);
   INFO(ra.output);
@@ -79,16 +143,17 @@ TEST_CASE("an interrupted run resumed from its checkpoint matches an uninterrupt
   int pid = 0;
   REQUIRE(fscanf(p, "%d", &pid) == 1);
   pclose(p);
-  std::this_thread::sleep_for(std::chrono::seconds(4));
+  // Interrupt once the first checkpoint exists, i.e. inside the DEM loop.
+  const fs::path ckpt = dir / "b.ckpt.h5";
+  for (int i = 0; i < 600 && !fs::exists(ckpt); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
   ::kill(pid, SIGINT);
   for (int i = 0; i < 100 && ::kill(pid, 0) == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  const bool interrupted = !fs::exists(b);
-  if (interrupted) {
-    CHECK(fs::exists(b + ".partial"));
-    CHECK(fs::exists(dir / "b.ckpt.h5"));
-    const auto rb = run_sift("run " + case_path("quick.toml") + " -o " + b + opts + " --resume");
-    INFO(rb.output);
-  }
+  REQUIRE_FALSE(fs::exists(b));  // interrupted: no complete file under the final name
+  CHECK(fs::exists(b + ".partial"));
+  CHECK(fs::exists(ckpt));
+  const auto rb = run_sift("run " + case_path("quick.toml") + " -o " + b + opts + " --resume");
+  INFO(rb.output);
   REQUIRE(fs::exists(b));
   sift::h5::File fa(a, sift::h5::File::Mode::read_only), fb(b, sift::h5::File::Mode::read_only);
   for (const char* obj : {"cg/rho_l", "cg/stress", "cg/beta_l", "cg/velocity_l", "fit/B",
