@@ -111,6 +111,7 @@ KeySpec number(std::string key, Dim dim, NumberRef ref, Bound bound, std::string
   s.key = std::move(key);
   s.type = "number";
   s.allowed = bound.text();
+  if (dim != Dim::none && std::isfinite(bound.hi)) s.allowed += " (scaled units)";
   s.unit = dim_unit(dim);
   s.doc = std::move(doc);
   s.set = [ref, bound, dim, spec_key = s.key, allowed = s.allowed](
@@ -119,8 +120,10 @@ KeySpec number(std::string key, Dim dim, NumberRef ref, Bound bound, std::string
     me.key = spec_key;
     me.allowed = allowed;
     const double v = read_number(me, node, src);
-    if (!bound.contains(v) || !std::isfinite(v)) fail(me, src, node, "out of range", allowed);
-    ref(c) = c.units.to_scaled(v, dim);
+    // Bounds of dimensional keys are in scaled units (d_s, sqrt(d_s/g)), whatever the case's.
+    const double scaled = c.units.to_scaled(v, dim);
+    if (!bound.contains(scaled) || !std::isfinite(v)) fail(me, src, node, "out of range", allowed);
+    ref(c) = scaled;
   };
   s.get = [ref, dim](const Case& c) {
     return number_text(c.units.to_user(ref(const_cast<Case&>(c)), dim));

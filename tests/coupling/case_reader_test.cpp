@@ -102,3 +102,14 @@ TEST_CASE("nearest key suggestions", "[case]") {
   CHECK(sift::coupling::nearest_key("pde.diffusion") == "pde.diffusivity");
   CHECK(sift::coupling::nearest_key("cg.widht") == "cg.width");
 }
+
+TEST_CASE("bounds of dimensional keys apply in scaled units, so SI cases round-trip", "[case]") {
+  // Found by the fuzzer: with d_s = 20 m the default skin (0.2 d_s) prints as 4 m, which a bound
+  // checked in user units refused on reading back.
+  const std::string text = "[dem.units]\nd_s = 20.0\ndensity = 2400.0\ngravity = 9.81\n";
+  const auto a = read_case_text(text, "si.toml");
+  CHECK(a.dem.skin == Approx(0.2));
+  const auto b = read_case_text(format_case(a), "si.toml");
+  CHECK(format_case(b) == format_case(a));
+  CHECK_THROWS_AS(read_case_text(text + "[dem]\nskin = 60.0\n", "si.toml"), ConfigError);  // 3 d_s
+}
