@@ -90,15 +90,16 @@ std::string type_name(const toml::node& node) {
   }
 }
 
-[[noreturn]] void fail(const KeySpec& spec, const SourceRef& src, const toml::node& node,
+[[noreturn]] void fail(const std::string& key, const SourceRef& src, const toml::node& node,
                        const std::string& problem, const std::string& allowed) {
-  throw ConfigError(src.file, src.line, spec.key, node_text(node), problem, allowed);
+  throw ConfigError(src.file, src.line, key, node_text(node), problem, allowed);
 }
 
-double read_number(const KeySpec& spec, const toml::node& node, const SourceRef& src) {
+double read_number(const std::string& key, const std::string& allowed, const toml::node& node,
+                   const SourceRef& src) {
   if (auto v = node.value_exact<double>()) return *v;
   if (auto v = node.value_exact<std::int64_t>()) return static_cast<double>(*v);
-  fail(spec, src, node, fmt::format("expected a number, got {}", type_name(node)), spec.allowed);
+  fail(key, src, node, fmt::format("expected a number, got {}", type_name(node)), allowed);
 }
 
 using NumberRef = std::function<double&(Case&)>;
@@ -114,15 +115,12 @@ KeySpec number(std::string key, Dim dim, NumberRef ref, Bound bound, std::string
   if (dim != Dim::none && std::isfinite(bound.hi)) s.allowed += " (scaled units)";
   s.unit = dim_unit(dim);
   s.doc = std::move(doc);
-  s.set = [ref, bound, dim, spec_key = s.key, allowed = s.allowed](
+  s.set = [ref, bound, dim, key = s.key, allowed = s.allowed](
               Case& c, const toml::node& node, const SourceRef& src) {
-    KeySpec me;
-    me.key = spec_key;
-    me.allowed = allowed;
-    const double v = read_number(me, node, src);
+    const double v = read_number(key, allowed, node, src);
     // Bounds of dimensional keys are in scaled units (d_s, sqrt(d_s/g)), whatever the case's.
     const double scaled = c.units.to_scaled(v, dim);
-    if (!bound.contains(scaled) || !std::isfinite(v)) fail(me, src, node, "out of range", allowed);
+    if (!bound.contains(scaled) || !std::isfinite(v)) fail(key, src, node, "out of range", allowed);
     ref(c) = scaled;
   };
   s.get = [ref, dim](const Case& c) {
@@ -140,13 +138,11 @@ KeySpec integer(std::string key, std::function<Int&(Case&)> ref, long long lo, l
   s.allowed = hi == std::numeric_limits<std::int32_t>::max() ? fmt::format(">= {}", lo)
                                                      : fmt::format("[{}, {}]", lo, hi);
   s.doc = std::move(doc);
-  s.set = [ref, lo, hi, spec_key = s.key, allowed = s.allowed](Case& c, const toml::node& node,
+  s.set = [ref, lo, hi, key = s.key, allowed = s.allowed](Case& c, const toml::node& node,
                                                                const SourceRef& src) {
-    KeySpec me;
-    me.key = spec_key;
     auto v = node.value_exact<std::int64_t>();
-    if (!v) fail(me, src, node, "expected an integer", allowed);
-    if (*v < lo || *v > hi) fail(me, src, node, "out of range", allowed);
+    if (!v) fail(key, src, node, "expected an integer", allowed);
+    if (*v < lo || *v > hi) fail(key, src, node, "out of range", allowed);
     ref(c) = static_cast<Int>(*v);
   };
   s.get = [ref](const Case& c) { return fmt::format("{}", ref(const_cast<Case&>(c))); };
@@ -159,11 +155,9 @@ KeySpec boolean(std::string key, BoolRef ref, std::string doc) {
   s.type = "boolean";
   s.allowed = "true | false";
   s.doc = std::move(doc);
-  s.set = [ref, spec_key = s.key](Case& c, const toml::node& node, const SourceRef& src) {
-    KeySpec me;
-    me.key = spec_key;
+  s.set = [ref, key = s.key](Case& c, const toml::node& node, const SourceRef& src) {
     auto v = node.value_exact<bool>();
-    if (!v) fail(me, src, node, "expected a boolean", "true | false");
+    if (!v) fail(key, src, node, "expected a boolean", "true | false");
     ref(c) = *v;
   };
   s.get = [ref](const Case& c) { return ref(const_cast<Case&>(c)) ? "true" : "false"; };
@@ -180,19 +174,17 @@ KeySpec choice(std::string key, std::function<E&(Case&)> ref,
   for (auto& o : options) names.push_back("\"" + o.first + "\"");
   s.allowed = fmt::format("{}", fmt::join(names, " | "));
   s.doc = std::move(doc);
-  s.set = [ref, options, spec_key = s.key, allowed = s.allowed](Case& c, const toml::node& node,
+  s.set = [ref, options, key = s.key, allowed = s.allowed](Case& c, const toml::node& node,
                                                                 const SourceRef& src) {
-    KeySpec me;
-    me.key = spec_key;
     auto v = node.value_exact<std::string>();
-    if (!v) fail(me, src, node, "expected a string", allowed);
+    if (!v) fail(key, src, node, "expected a string", allowed);
     for (auto& o : options) {
       if (o.first == *v) {
         ref(c) = o.second;
         return;
       }
     }
-    fail(me, src, node, "unknown value", allowed);
+    fail(key, src, node, "unknown value", allowed);
   };
   s.get = [ref, options](const Case& c) {
     const E e = ref(const_cast<Case&>(c));
@@ -210,19 +202,16 @@ KeySpec number_list(std::string key, Dim dim, ListRef ref, Bound bound, std::str
   s.allowed = "ascending, each " + bound.text();
   s.unit = dim_unit(dim);
   s.doc = std::move(doc);
-  s.set = [ref, bound, dim, spec_key = s.key, allowed = s.allowed](
+  s.set = [ref, bound, dim, key = s.key, allowed = s.allowed](
               Case& c, const toml::node& node, const SourceRef& src) {
-    KeySpec me;
-    me.key = spec_key;
-    me.allowed = allowed;
     const auto* arr = node.as_array();
-    if (!arr) fail(me, src, node, "expected a list of numbers", allowed);
+    if (!arr) fail(key, src, node, "expected a list of numbers", allowed);
     std::vector<double> out;
     for (const auto& el : *arr) {
-      const double v = read_number(me, el, src);
-      if (!bound.contains(v)) fail(me, src, node, fmt::format("element {} out of range", v), allowed);
+      const double v = read_number(key, allowed, el, src);
+      if (!bound.contains(v)) fail(key, src, node, fmt::format("element {} out of range", v), allowed);
       if (!out.empty() && c.units.to_scaled(v, dim) <= out.back())
-        fail(me, src, node, "not strictly ascending", allowed);
+        fail(key, src, node, "not strictly ascending", allowed);
       out.push_back(c.units.to_scaled(v, dim));
     }
     ref(c) = std::move(out);
@@ -241,12 +230,10 @@ KeySpec string_key(std::string key, StringRef ref, std::string allowed, std::str
   s.type = "string";
   s.allowed = std::move(allowed);
   s.doc = std::move(doc);
-  s.set = [ref, spec_key = s.key, allowed = s.allowed](Case& c, const toml::node& node,
+  s.set = [ref, key = s.key, allowed = s.allowed](Case& c, const toml::node& node,
                                                        const SourceRef& src) {
-    KeySpec me;
-    me.key = spec_key;
     auto v = node.value_exact<std::string>();
-    if (!v) fail(me, src, node, "expected a string", allowed);
+    if (!v) fail(key, src, node, "expected a string", allowed);
     ref(c) = *v;
   };
   s.get = [ref](const Case& c) { return quoted(ref(const_cast<Case&>(c))); };
@@ -263,19 +250,18 @@ KeySpec time_step_key() {
   s.doc = "integration time step; \"tc/50\" means contact_time/50";
   s.default_override = "\"tc/50\"";
   s.set = [allowed = s.allowed](Case& c, const toml::node& node, const SourceRef& src) {
-    KeySpec me;
-    me.key = "dem.time_step";
+    const std::string key = "dem.time_step";
     if (auto str = node.value_exact<std::string>()) {
       const std::string& r = *str;
       double n = 0;
       char* end = nullptr;
       if (r.rfind("tc/", 0) == 0) n = std::strtod(r.c_str() + 3, &end);
-      if (!end || *end != '\0' || !(n > 0)) fail(me, src, node, "not a rule of the form tc/N", allowed);
+      if (!end || *end != '\0' || !(n > 0)) fail(key, src, node, "not a rule of the form tc/N", allowed);
       c.time_step_rule = r;
       return;
     }
-    const double v = read_number(me, node, src);
-    if (!(v > 0) || !std::isfinite(v)) fail(me, src, node, "out of range", allowed);
+    const double v = read_number(key, allowed, node, src);
+    if (!(v > 0) || !std::isfinite(v)) fail(key, src, node, "out of range", allowed);
     c.time_step_rule.clear();
     c.dem.time_step = c.units.to_scaled(v, Dim::time);
   };
@@ -295,13 +281,12 @@ KeySpec steady_window_key() {
   s.unit = dim_unit(Dim::time);
   s.doc = "time window averaged as the steady state";
   s.set = [allowed = s.allowed](Case& c, const toml::node& node, const SourceRef& src) {
-    KeySpec me;
-    me.key = "cg.steady_window";
+    const std::string key = "cg.steady_window";
     const auto* arr = node.as_array();
-    if (!arr || arr->size() != 2) fail(me, src, node, "expected two numbers [t0, t1]", allowed);
-    const double t0 = read_number(me, *arr->get(0), src);
-    const double t1 = read_number(me, *arr->get(1), src);
-    if (!(t0 >= 0) || !(t1 > t0) || !std::isfinite(t1)) fail(me, src, node, "out of range", allowed);
+    if (!arr || arr->size() != 2) fail(key, src, node, "expected two numbers [t0, t1]", allowed);
+    const double t0 = read_number(key, allowed, *arr->get(0), src);
+    const double t1 = read_number(key, allowed, *arr->get(1), src);
+    if (!(t0 >= 0) || !(t1 > t0) || !std::isfinite(t1)) fail(key, src, node, "out of range", allowed);
     c.cg.steady_t0 = c.units.to_scaled(t0, Dim::time);
     c.cg.steady_t1 = c.units.to_scaled(t1, Dim::time);
   };

@@ -179,33 +179,21 @@ WindowFit fit_window(double t0, double t1, long samples, const cg::CgFields& mea
   std::vector<SegregationFit> fits;
   for (const auto& b : blocks) fits.push_back(fit_fields(b, g_normal, kappa));
   const double nb = static_cast<double>(fits.size());
-  auto se_of = [&](auto member) {
+  // Standard error of the mean over the blocks of any scalar of the fit.
+  auto se_of = [&](auto get) {
     if (fits.size() < 2) return nan;
     double mean_v = 0;
-    for (const auto& f : fits) mean_v += f.*member;
+    for (const auto& f : fits) mean_v += get(f);
     mean_v /= nb;
     double ss = 0;
-    for (const auto& f : fits) ss += (f.*member - mean_v) * (f.*member - mean_v);
+    for (const auto& f : fits) ss += (get(f) - mean_v) * (get(f) - mean_v);
     return std::sqrt(ss / (nb - 1) / nb);
   };
-  for_each_scalar([&](const char*, auto member) { w.se.*member = se_of(member); });
-  {
-    double zb = 0, zs = 0, zb2 = 0, zs2 = 0;
-    for (const auto& f : fits) {
-      zb += f.depth.z_b;
-      zs += f.depth.z_s;
-      zb2 += f.depth.z_b * f.depth.z_b;
-      zs2 += f.depth.z_s * f.depth.z_s;
-    }
-    if (fits.size() >= 2) {
-      zb /= nb;
-      zs /= nb;
-      w.se.depth.z_b = std::sqrt(std::max(0.0, (zb2 / nb - zb * zb) * nb / (nb - 1)) / nb);
-      w.se.depth.z_s = std::sqrt(std::max(0.0, (zs2 / nb - zs * zs) * nb / (nb - 1)) / nb);
-    } else {
-      w.se.depth.z_b = w.se.depth.z_s = nan;
-    }
-  }
+  for_each_scalar([&](const char*, auto member) {
+    w.se.*member = se_of([member](const SegregationFit& f) { return f.*member; });
+  });
+  w.se.depth.z_b = se_of([](const SegregationFit& f) { return f.depth.z_b; });
+  w.se.depth.z_s = se_of([](const SegregationFit& f) { return f.depth.z_s; });
   return w;
 }
 

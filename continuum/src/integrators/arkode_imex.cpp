@@ -33,10 +33,7 @@ IntegrationStats integrate_arkode_imex(const SegregationRhs& rhs, double rtol, d
                                        const OutputFn& on_output) {
   using namespace sundials;
   const auto n = static_cast<sunindextype>(rhs.cells());
-  RhsAdapter adapter;
-  adapter.rhs = &rhs;
-  adapter.rtol = rtol;
-  adapter.atol = atol;
+  RhsAdapter adapter(rhs, rtol, atol);
 
   Context ctx = make_context();
   Vector y = make_vector(phi0, ctx.get());
@@ -59,12 +56,11 @@ IntegrationStats integrate_arkode_imex(const SegregationRhs& rhs, double rtol, d
 
   for (double t_out : output_times) {
     check(ARKStepSetStopTime(ark, t_out), "ARKStepSetStopTime", t_out, P);
-    sunrealtype t_reached = 0.0;
-    const int flag = ARKStepEvolve(ark, t_out, y.get(), &t_reached, ARK_NORMAL);
-    adapter.rethrow_if_failed();
-    check(flag, "ARKStepEvolve", t_reached, P);
-    require_stop_time_reached(t_reached, t_out, "ARKStepEvolve");
-    on_output(t_out, data(y.get()));
+    evolve_to_output(t_out, "ARKStepEvolve", P, adapter, y.get(),
+                     [&](sunrealtype* t_reached) {
+                       return ARKStepEvolve(ark, t_out, y.get(), t_reached, ARK_NORMAL);
+                     },
+                     on_output);
   }
   IntegrationStats stats;
   long steps = 0;

@@ -51,10 +51,7 @@ IntegrationStats integrate_cvode(const SegregationRhs& rhs, double rtol, double 
   using namespace sundials;
   const auto n = static_cast<sunindextype>(rhs.cells());
   const auto band = static_cast<sunindextype>(rhs.bandwidth());
-  RhsAdapter adapter;
-  adapter.rhs = &rhs;
-  adapter.rtol = rtol;
-  adapter.atol = atol;
+  RhsAdapter adapter(rhs, rtol, atol);
 
   Context ctx = make_context();
   Vector y = make_vector(phi0, ctx.get());
@@ -82,12 +79,11 @@ IntegrationStats integrate_cvode(const SegregationRhs& rhs, double rtol, double 
 
   for (double t_out : output_times) {
     check(CVodeSetStopTime(cv, t_out), "CVodeSetStopTime", t_out, Package::cvode);
-    sunrealtype t_reached = 0.0;
-    const int flag = CVode(cv, t_out, y.get(), &t_reached, CV_NORMAL);
-    adapter.rethrow_if_failed();
-    check(flag, "CVode", t_reached, Package::cvode);
-    require_stop_time_reached(t_reached, t_out, "CVode");
-    on_output(t_out, data(y.get()));
+    evolve_to_output(t_out, "CVode", Package::cvode, adapter, y.get(),
+                     [&](sunrealtype* t_reached) {
+                       return CVode(cv, t_out, y.get(), t_reached, CV_NORMAL);
+                     },
+                     on_output);
   }
   IntegrationStats stats;
   long steps = 0;

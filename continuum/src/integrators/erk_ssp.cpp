@@ -51,8 +51,7 @@ IntegrationStats integrate_erk_ssp(const SegregationRhs& rhs, double cfl,
                                    std::span<const double> output_times,
                                    const OutputFn& on_output) {
   using namespace sundials;
-  RhsAdapter adapter;
-  adapter.rhs = &rhs;
+  RhsAdapter adapter(rhs);
   const double dt = erk_ssp_step(rhs, cfl);
   if (!std::isfinite(dt)) {  // q = D = 0: nothing moves
     for (double t_out : output_times) on_output(t_out, phi0);
@@ -77,12 +76,11 @@ IntegrationStats integrate_erk_ssp(const SegregationRhs& rhs, double cfl,
     check(ERKStepSetMaxNumSteps(erk, static_cast<long>(std::min(steps_needed, 1e15))),
           "ERKStepSetMaxNumSteps", t_out, P);
     check(ERKStepSetStopTime(erk, t_out), "ERKStepSetStopTime", t_out, P);
-    sunrealtype t_reached = 0.0;
-    const int flag = ERKStepEvolve(erk, t_out, y.get(), &t_reached, ARK_NORMAL);
-    adapter.rethrow_if_failed();
-    check(flag, "ERKStepEvolve", t_reached, P);
-    require_stop_time_reached(t_reached, t_out, "ERKStepEvolve");
-    on_output(t_out, data(y.get()));
+    evolve_to_output(t_out, "ERKStepEvolve", P, adapter, y.get(),
+                     [&](sunrealtype* t_reached) {
+                       return ERKStepEvolve(erk, t_out, y.get(), t_reached, ARK_NORMAL);
+                     },
+                     on_output);
     t_previous = t_out;
   }
   IntegrationStats stats;

@@ -16,10 +16,12 @@
 namespace sift::continuum::sundials {
 
 struct RhsAdapter {
+  RhsAdapter(const SegregationRhs& r, double rt = 1e-6, double at = 1e-9)
+      : rhs(&r), rtol(rt), atol(at) {}
   const SegregationRhs* rhs = nullptr;
   long evaluations = 0;
   std::exception_ptr error;
-  double rtol = 1e-6, atol = 1e-9;
+  double rtol, atol;
   std::vector<double> jacobian_scratch;  // face derivatives for the BDF Jacobian
 
   void rethrow_if_failed() const {
@@ -50,6 +52,20 @@ int rhs_callback(sunrealtype /*t*/, N_Vector y, N_Vector ydot, void* user_data) 
 inline void require_stop_time_reached(double t_reached, double t_out, const char* name) {
   if (std::abs(t_reached - t_out) > 8.0 * 2.2e-16 * std::max(1.0, std::abs(t_out)))
     throw SolverError(name, t_reached, 0, "stop time not reached");
+}
+
+// One output of any integrator: evolve(&t_reached) runs the solver to t_out (its stop time
+// already set); then the callbacks' exception (if any) is rethrown, the flag checked, the output
+// time required exactly, and the state reported.
+template <class Evolve, class Output>
+void evolve_to_output(double t_out, const char* name, Package package, const RhsAdapter& adapter,
+                      N_Vector y, Evolve evolve, const Output& on_output) {
+  sunrealtype t_reached = 0.0;
+  const int flag = evolve(&t_reached);
+  adapter.rethrow_if_failed();
+  check(flag, name, t_reached, package);
+  require_stop_time_reached(t_reached, t_out, name);
+  on_output(t_out, data(y));
 }
 
 // Error weights 1 / (rtol min(|phi|, |1 - phi|) + atol): the equation is symmetric under
