@@ -106,6 +106,19 @@ int main(int argc, char** argv) {
                   "validate and list the runs with their estimated wall time; start nothing");
   sweep->add_flag("-q,--quiet", sweep_o.quiet, "no progress output");
 
+  // An unknown first word is a mistyped command, not a missing one (CLI11 would say "A
+  // subcommand is required").
+  std::string names;
+  bool known = false;
+  for (const auto* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+    known = known || (argc > 1 && sub->check_name(argv[1]));
+  }
+  if (argc > 1 && argv[1][0] != '-' && !known) {
+    fmt::print(stderr, "error: unknown command '{}' (commands: {}; sift --help)\n",
+               sift::quote_for_message(argv[1], 60), names);
+    return exit_usage;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

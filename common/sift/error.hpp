@@ -3,8 +3,14 @@
 // (DESIGN §7: 2 for bad input, 1 for a failed verdict, non-zero for a failed run).
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace sift {
+
+// `s` for an error message: control characters escaped (\n, \x01), and when longer than `max`
+// bytes cut there (at a UTF-8 character boundary) with "…(N bytes)" after it. Every part of a
+// ConfigError's and an IoError's message goes through it.
+std::string quote_for_message(std::string_view s, std::size_t max = 200);
 
 // Bad input: a case file, a --set override, a command-line value or an input file.
 // what() is the whole one-line message: "FILE:LINE: key 'K' = V: PROBLEM (allowed: ...)".

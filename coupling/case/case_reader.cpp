@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -11,6 +12,7 @@
 #include <toml++/toml.h>
 
 #include "sift/coupling/case/case_schema.hpp"
+#include "sift/coupling/case/profile_file.hpp"
 #include "sift/error.hpp"
 
 namespace sift::coupling {
@@ -78,6 +80,79 @@ void collect(const toml::table& table, const std::string& prefix, const std::str
 }
 
 // `--set key=value`: the value is TOML; a bare word that is not valid TOML is taken as a string.
+// Inputs larger than any case, sweep or interop file (a few kB), refused before parsing.
+constexpr std::size_t max_toml_bytes = std::size_t{1} << 20;
+constexpr int max_key_parts = 16;    // the case keys have 4 at most
+constexpr int max_toml_nesting = 32;  // [ and { (arrays, inline tables) inside one another
+
+// A cheap scan of TOML text before toml++ sees it: toml++ recurses once per part of a dotted key
+// and per nesting level, so a 50 000-part key overflows the stack. Strings and comments are
+// skipped; outside them, dots only join key parts (and appear once in a number or a date).
+void check_toml_shape(std::string_view text, const std::string& name) {
+  constexpr auto none = std::string_view::npos;
+  if (text.size() > max_toml_bytes)
+    throw ConfigError(name, 0, "", "", fmt::format("{} bytes of TOML", text.size()),
+                      fmt::format("at most {} MiB", max_toml_bytes >> 20));
+  int line = 1, depth = 0, dots = 0;
+  std::size_t run = none;  // where the current (dotted) key or value began
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    const char ch = text[k];
+    if (ch == '\n') {
+      ++line;
+      dots = 0;
+      run = none;
+    } else if (ch == '#') {
+      while (k + 1 < text.size() && text[k + 1] != '\n') ++k;
+    } else if (ch == '"' || ch == '\'') {
+      if (run == none) run = k;
+      const std::size_t q = text.substr(k, 3) == std::string(3, ch) ? 3 : 1;
+      const std::string close(q, ch);
+      std::size_t j = k + q;
+      for (; j < text.size(); ++j) {
+        if (text[j] == '\n') {
+          if (q == 1) break;  // unterminated: toml++ reports it
+          ++line;
+        } else if (text[j] == '\\' && ch == '"' && j + 1 < text.size()) {
+          if (text[++j] == '\n') {
+            if (q == 1) break;
+            ++line;
+          }
+        } else if (text.compare(j, q, close) == 0) {
+          break;
+        }
+      }
+      k = j < text.size() && text[j] == '\n' ? j - 1 : j + q - 1;
+    } else if (ch == '.') {
+      if (run == none) run = k;
+      if (++dots >= max_key_parts) {
+        std::string_view key = text.substr(run, text.find_first_of("=]\n", run) - run);
+        while (!key.empty() && (key.back() == ' ' || key.back() == '\t')) key.remove_suffix(1);
+        throw ConfigError(name, line, std::string(key),
+                          "", fmt::format("a dotted key of more than {} parts", max_key_parts),
+                          fmt::format("keys of at most {} parts", max_key_parts));
+      }
+    } else if (ch == '[' || ch == '{') {
+      if (++depth > max_toml_nesting)
+        throw ConfigError(name, line, "", "",
+                          fmt::format("arrays or inline tables nested more than {} deep",
+                                      max_toml_nesting),
+                          fmt::format("at most {} levels of [ and {{", max_toml_nesting));
+      dots = 0;
+      run = none;
+    } else if (ch == ']' || ch == '}') {
+      depth = std::max(0, depth - 1);
+      dots = 0;
+      run = none;
+    } else if (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' ||
+               ch == '+' || ch == ':' || ch == ' ' || ch == '\t') {
+      if (run == none) run = k;
+    } else {
+      dots = 0;
+      run = none;
+    }
+  }
+}
+
 struct Override {
   std::string key;
   std::shared_ptr<toml::table> holder;
@@ -92,6 +167,14 @@ Override parse_override(const std::string& arg) {
   o.key = arg.substr(0, eq);
   const std::string value = arg.substr(eq + 1);
   try {
+  // One line, read whole: after a newline TOML would read more keys, and they were dropped.
+  for (const char ch : arg)
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f)
+      throw ConfigError("--set", 0, o.key, value,
+                        fmt::format("control character {} in --set",
+                                    quote_for_message(std::string(1, ch))),
+                        "--set dotted.key=value on one line, without control characters");
+  check_toml_shape("v = " + value, "--set");
     o.holder = std::make_shared<toml::table>(toml::parse("v = " + value));
   } catch (const toml::parse_error&) {
     o.holder = std::make_shared<toml::table>();
@@ -99,47 +182,9 @@ Override parse_override(const std::string& arg) {
   }
   o.node = o.holder->get("v");
   if (!o.node) throw ConfigError("--set", 0, o.key, value, "cannot read the value", "a TOML value");
+  if (o.holder->size() != 1)
+    throw ConfigError("--set", 0, o.key, value, "more than one value", "--set dotted.key=value");
   return o;
-}
-
-struct ProfileSpec {
-  Dim value_dim;
-  double lo, hi;  // allowed values
-};
-
-continuum::Profile read_profile_file(const Case& c, const std::string& key, const std::string& rel,
-                                     const SourceRef& src, ProfileSpec spec) {
-  fs::path p(rel);
-  if (p.is_relative() && !c.path.empty()) p = fs::path(c.path).parent_path() / p;
-  std::ifstream in(p);
-  if (!in)
-    throw ConfigError(src.file, src.line, key, "\"" + rel + "\"", "file not found",
-                      fmt::format("an existing file (looked for {})", p.string()));
-  continuum::Profile prof;
-  std::string line;
-  int n = 0;
-  while (std::getline(in, line)) {
-    ++n;
-    const auto hash = line.find('#');
-    if (hash != std::string::npos) line.resize(hash);
-    std::istringstream ls(line);
-    double z, v;
-    if (!(ls >> z)) continue;  // blank or comment line
-    std::string rest;
-    if (!(ls >> v) || (ls >> rest))
-      throw ConfigError(p.string(), n, "", "", "expected two numbers per line (z value)", "");
-    if (!(v >= spec.lo && v <= spec.hi))
-      throw ConfigError(p.string(), n, "", fmt::format("{}", v), "profile value out of range",
-                        fmt::format("[{}, {}]", spec.lo, spec.hi));
-    z = c.units.to_scaled(z, Dim::length);
-    if (!prof.z.empty() && !(z > prof.z.back()))
-      throw ConfigError(p.string(), n, "", fmt::format("{}", z), "z not strictly ascending", "");
-    prof.z.push_back(z);
-    prof.value.push_back(c.units.to_scaled(v, spec.value_dim));
-  }
-  if (prof.z.size() < 2)
-    throw ConfigError(p.string(), 0, "", "", "a profile needs at least two points", "");
-  return prof;
 }
 
 struct Checker {
@@ -240,6 +285,14 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where) {
     p.D_profile = read_profile_file(c, "pde.diffusivity_file", c.pde_D_file,
                                     src_of("pde.diffusivity_file"), {Dim::diffusivity, 0.0, 1e300});
   for (const auto* prof : {&p.initial.profile, &p.q_profile, &p.D_profile}) {
+  // A steady window shorter than the sample interval gets one sample at most, often none, and
+  // /fit/steady would silently be missing.
+  if (cg.steady_t1 > cg.steady_t0 &&
+      cg.steady_t1 - cg.steady_t0 < cg.sample_interval * (1 - eps))
+    check.fail("cg.steady_window",
+               fmt::format("shorter than cg.sample_interval = {}: no sample would fall in it",
+                           c.units.to_user(cg.sample_interval, Dim::time)),
+               "t1 - t0 >= cg.sample_interval");
     if (prof->empty()) continue;
     if (prof->z.front() > eps * p.h || prof->z.back() < p.h * (1 - eps))
       check.fail(prof == &p.initial.profile ? "pde.initial.file"
@@ -308,11 +361,23 @@ Case read_case_text(const std::string& text, const std::string& name,
 }
 
 std::string read_text_file(const std::string& path, const std::string& what) {
-  std::ifstream in(path);
+  std::error_code ec;
+  const auto st = fs::status(path, ec);
+  if (fs::is_directory(st))
+    throw ConfigError(path, 0, "", "", "the " + what + " is a directory", "a TOML file");
+  if (fs::exists(st) && !fs::is_regular_file(st))
+    throw ConfigError(path, 0, "", "", "the " + what + " is not a regular file (a device or a pipe)",
+                      "a TOML file");
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path, 0, "", "", "cannot open the " + what, "a readable TOML file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  // At most one byte more than allowed: a huge file (or one that grows) is refused, not read.
+  std::string text(max_toml_bytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > max_toml_bytes)
+    throw ConfigError(path, 0, "", "", "the " + what + " is larger than 1 MiB",
+                      "a TOML file of at most 1 MiB");
+  return text;
 }
 
 Case read_case(const std::string& path, const std::vector<std::string>& overrides) {
@@ -325,6 +390,7 @@ std::string format_case(const Case& c) {
   for (const auto& spec : case_schema()) {
     if (spec.key.rfind("dem.units.", 0) == 0 && !c.units.si) continue;
     const std::string t = table_of(spec.key);
+  check_toml_shape(text, name);
     if (t != table) {
       out += fmt::format("{}[{}]\n", out.empty() ? "" : "\n", t);
       table = t;

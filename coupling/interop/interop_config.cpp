@@ -140,10 +140,16 @@ void apply_override(toml::table& root, const std::string& set) {
                     value = eq == std::string::npos ? "" : set.substr(eq + 1);
   if (eq == std::string::npos)
     throw ConfigError("--set", 0, path, "", "missing '='", "--set interop.key=value");
+  for (const char ch : set)
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f)
+      throw ConfigError("--set", 0, "interop." + path, value,
+                        fmt::format("control character {} in --set",
+                                    quote_for_message(std::string(1, ch))),
+                        "--set interop.key=value on one line, without control characters");
   toml::table parsed;
   try {
-    parsed = toml::parse("v = " + value);
-  } catch (const toml::parse_error&) {
+    parsed = parse_toml("v = " + value, "--set");  // size and nesting checked before toml++
+  } catch (const ConfigError&) {
     parsed = toml::table{{"v", value}};
   }
   toml::table* t = &root;

@@ -12,7 +12,10 @@
 // A leading `index` column of either dump is skipped.
 #include <fmt/core.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <map>
+#include <optional>
 
 #include "sift/coupling/interop/frame_source.hpp"
 #include "sift/coupling/interop/line_reader.hpp"
@@ -42,6 +45,16 @@ class DumpStream {
     }
   }
   const LineReader& at() const { return *reader_; }
+  // Bytes left in this file and the later ones; unknown when one is not a regular file.
+  std::optional<std::uintmax_t> remaining() {
+    std::optional<std::uintmax_t> n = reader_ ? reader_->remaining() : std::uintmax_t{0};
+    for (std::size_t j = k_; n && j < files_.size(); ++j) {
+      std::error_code ec;
+      const auto size = std::filesystem::file_size(files_[j], ec);
+      n = ec ? std::nullopt : std::optional<std::uintmax_t>(*n + size);
+    }
+    return n;
+  }
   bool open() const { return static_cast<bool>(reader_); }
   [[noreturn]] void fail(const std::string& what, const std::string& allowed = "") const {
     if (reader_) reader_->fail(what, allowed);
@@ -73,6 +86,7 @@ struct DumpHeader {
   bool has_time = false;
   double time = 0.0;
   long count = 0;
+  long count_line = 0;
   Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
   std::vector<std::string> columns;
   std::string file;
@@ -98,6 +112,7 @@ bool read_header(DumpStream& s, DumpHeader& h, const std::string& count_item,
     } else if (item(line, count_item)) {
       h.count =
           as_integer(s.at().numbers(s.must("the count"), 1, count_item)[0], s.at(), count_item);
+      h.count_line = s.at().line();
       if (h.count < 0) s.fail(fmt::format("{} {}", count_item, h.count), ">= 0");
     } else if (item(line, "BOX BOUNDS")) {
       if (line.find("xy") != std::string::npos)
@@ -113,13 +128,43 @@ bool read_header(DumpStream& s, DumpHeader& h, const std::string& count_item,
       if (!h.columns.empty() && h.columns.front() == "index") h.columns.erase(h.columns.begin());
       return true;
     } else if (line.rfind("ITEM:", 0) == 0) {
-      s.fail("unexpected '" + line + "'",
+      s.fail("unexpected '" + quote_for_message(line, 80) + "'",
              "ITEM: TIMESTEP, TIME, UNITS, " + count_item + ", BOX BOUNDS, " + columns_item);
     } else {
       s.fail("expected an ITEM: line", "a LAMMPS text dump");
     }
     line = s.must("ITEM: " + columns_item);
   }
+}
+
+// A count from a header is not trusted: each of its lines takes at least 2 bytes (a digit and
+// the newline), so a count the rest of the input cannot hold is a truncated (or corrupt) frame,
+// reported before reading on; the records are then grown as they are read, never allocated
+// from the count.
+void check_count(DumpStream& s, const DumpHeader& h, const std::string& what) {
+  const auto left = s.remaining();
+  if (left && static_cast<double>(h.count) * 2.0 > static_cast<double>(*left))
+    throw ConfigError(h.file, static_cast<int>(h.count_line), "", "",
+                      fmt::format("truncated frame: {} {} is more than the rest of the file can "
+                                  "hold ({} bytes)",
+                                  what, h.count, *left),
+                      "a count matching the lines that follow");
+}
+
+// Frames must come in increasing time: a repeated or earlier frame (a restarted run appending to
+// the same dump) would otherwise be dropped by the sampling without a word.
+void check_time_order(const DumpHeader& h, double t, std::optional<Origin>& last, double& last_t,
+                      long& last_step) {
+  if (last && !(t > last_t))
+    throw ConfigError(h.file, static_cast<int>(h.line), "", "",
+                      fmt::format("frame at step {} (t = {}) is not after the frame at {}:{} "
+                                  "(step {}, t = {})",
+                                  h.step, t, last->file, last->line, last_step, last_t),
+                      "frames in increasing time (remove repeated frames, e.g. where a restarted "
+                      "run appended to the dump)");
+  last = Origin{h.file, h.line};
+  last_t = t;
+  last_step = h.step;
 }
 
 class LammpsSource final : public FrameSource {
@@ -149,6 +194,7 @@ class LammpsSource final : public FrameSource {
     else
       atoms_.fail("the dump has no ITEM: TIME",
                   "interop.time_step = the run's timestep, or `dump_modify ID time yes`");
+    check_time_order(h, f.t, last_, last_t_, last_step_);
     read_atoms(h, f);
     read_contacts(h, f);
     return true;
@@ -172,14 +218,15 @@ class LammpsSource final : public FrameSource {
               mass = col({"mass"}, false);
     const int ncol = static_cast<int>(h.columns.size());
     const long header = atoms_.at().line();
-    f.particles.resize(static_cast<std::size_t>(h.count));
+    check_count(atoms_, h, "NUMBER OF ATOMS");
+    f.particles.reserve(static_cast<std::size_t>(std::min(h.count, 1L << 20)));
     for (long k = 0; k < h.count; ++k) {
       std::string line;
       if (!atoms_.next(line) || line.rfind("ITEM:", 0) == 0)
         atoms_.fail(fmt::format("truncated frame: {}:{} announces {} atoms, {} follow", h.file,
                                 header, h.count, k));
       const auto v = atoms_.at().numbers(line, ncol, "atom line");
-      RawParticle& p = f.particles[static_cast<std::size_t>(k)];
+      RawParticle& p = f.particles.emplace_back();
       p.id = as_integer(v[id], atoms_.at(), "atom id");
       p.species = as_integer(v[type], atoms_.at(), "atom type");
       p.position = {v[x], v[y], v[z]};
@@ -211,14 +258,15 @@ class LammpsSource final : public FrameSource {
                                     format_name(flavour_)),
                         fmt::format("{} columns (docs/interop.md)", expected));
     const long header = local_.at().line();
-    f.contacts.resize(static_cast<std::size_t>(h.count));
+    check_count(local_, h, "NUMBER OF ENTRIES");
+    f.contacts.reserve(static_cast<std::size_t>(std::min(h.count, 1L << 20)));
     for (long k = 0; k < h.count; ++k) {
       std::string line;
       if (!local_.next(line) || line.rfind("ITEM:", 0) == 0)
         local_.fail(fmt::format("truncated frame: {}:{} announces {} entries, {} follow", h.file,
                                 header, h.count, k));
       const auto v = local_.at().numbers(line, expected, "contact line");
-      RawContact& c = f.contacts[static_cast<std::size_t>(k)];
+      RawContact& c = f.contacts.emplace_back();
       c.line = local_.at().line();
       if (liggghts) {
         c.id_i = as_integer(v[6], local_.at(), "id_i");
@@ -238,6 +286,9 @@ class LammpsSource final : public FrameSource {
   Format flavour_;
   DumpStream atoms_, local_;
   const InteropConfig& io_;
+  std::optional<Origin> last_;  // the previous particle frame, for the time order
+  double last_t_ = 0.0;
+  long last_step_ = 0;
 };
 
 }  // namespace
@@ -252,6 +303,19 @@ std::unique_ptr<FrameSource> open_lammps(Format flavour,
   if (contact_files.empty())
     throw ConfigError("sift cg", 0, "--contacts", "", "no contact dump given",
                       "one or more dump local files (docs/interop.md)");
+  // Every file checked before any is read: a directory or a missing file is named as such, not
+  // blamed on the other dump when its frames run out.
+  for (const auto* list : {&particle_files, &contact_files})
+    for (const auto& file : *list) {
+      std::error_code ec;
+      const auto st = std::filesystem::status(file, ec);
+      if (!std::filesystem::exists(st))
+        throw ConfigError(file, 0, "", "", "no such file",
+                          list == &particle_files ? "a dump custom file" : "a dump local file");
+      if (std::filesystem::is_directory(st))
+        throw ConfigError(file, 0, "", "", "is a directory",
+                          list == &particle_files ? "a dump custom file" : "a dump local file");
+    }
   return std::make_unique<LammpsSource>(flavour, particle_files, contact_files, io);
 }
 

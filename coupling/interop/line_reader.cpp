@@ -4,13 +4,23 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 
 #include "sift/error.hpp"
 
 namespace sift::coupling::interop {
 
-LineReader::LineReader(std::string path) : path_(std::move(path)), in_(path_) {
-  if (!in_) throw IoError(path_, "", "cannot open");
+LineReader::LineReader(std::string path) : path_(std::move(path)) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path_, ec);
+  if (!std::filesystem::exists(st)) throw ConfigError(path_, 0, "", "", "no such file", "an existing file");
+  if (std::filesystem::is_directory(st))
+    throw ConfigError(path_, 0, "", "", "is a directory", "a text file written by the code");
+  in_.open(path_, std::ios::binary);
+  if (!in_) throw ConfigError(path_, 0, "", "", "cannot open", "a readable file");
+  if (std::filesystem::is_regular_file(st)) size_ = std::filesystem::file_size(path_, ec);
+  if (ec) size_.reset();
+  buf_.resize(max_line + 2);
 }
 
 bool LineReader::next(std::string& line) {
@@ -20,11 +30,29 @@ bool LineReader::next(std::string& line) {
     ++line_;
     return true;
   }
-  if (!std::getline(in_, last_)) return false;
+  // Lines longer than max_line are refused rather than read whole (a binary file, /dev/zero).
+  in_.getline(buf_.data(), static_cast<std::streamsize>(buf_.size()));
+  const auto got = static_cast<std::size_t>(in_.gcount());
+  if (in_.fail() && !in_.eof() && got + 1 >= buf_.size()) {
+    ++line_;
+    fail(fmt::format("line longer than {} bytes", max_line), "a text file written by the code");
+  }
+  if (got == 0 && in_.eof()) return false;
+  if (in_.fail() && !in_.eof()) return false;
+  const std::size_t len = got > 0 && !in_.eof() ? got - 1 : got;  // gcount counts the '\n'
+  last_.assign(buf_.data(), len);
   if (!last_.empty() && last_.back() == '\r') last_.pop_back();
   ++line_;
   line = last_;
   return true;
+}
+
+std::optional<std::uintmax_t> LineReader::remaining() {
+  if (!size_) return std::nullopt;
+  const auto at = in_.tellg();
+  if (at < 0) return std::nullopt;
+  const auto pos = static_cast<std::uintmax_t>(at);
+  return pos < *size_ ? *size_ - pos : 0;
 }
 
 void LineReader::unread() {
@@ -59,7 +87,8 @@ std::vector<double> LineReader::numbers(const std::string& text, int expected,
     const char* b = w.data() + (w[0] == '+' ? 1 : 0);
     const auto [p, ec] = std::from_chars(b, w.data() + w.size(), v[k]);
     if (ec != std::errc() || p != w.data() + w.size() || !std::isfinite(v[k]))
-      fail(fmt::format("{}: column {} is '{}'", what, k + 1, std::string(w)), "finite numbers");
+      fail(fmt::format("{}: column {} is '{}'", what, k + 1, quote_for_message(w, 60)),
+           "finite numbers");
   }
   return v;
 }

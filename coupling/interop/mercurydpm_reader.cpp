@@ -10,7 +10,9 @@
 // in every frame and the fstat's i, j are positions in the .data frame.
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include "sift/coupling/interop/frame_source.hpp"
 #include "sift/coupling/interop/line_reader.hpp"
@@ -59,7 +61,22 @@ class MercuryDpmSource final : public FrameSource {
     f.lo = {h[2], h[3], h[4]};
     f.hi = {h[5], h[6], h[7]};
     const long header = data_.line();
-    f.particles.resize(static_cast<std::size_t>(n));
+    // Frames in increasing time: a repeated or earlier one would be dropped by the sampling.
+    if (last_line_ > 0 && !(f.t > last_t_))
+      data_.fail(fmt::format("frame at t = {} is not after the frame at {}:{} (t = {})", f.t,
+                             data_.path(), last_line_, last_t_),
+                 "frames in increasing time (remove repeated frames, e.g. of a restarted run)");
+    last_t_ = f.t;
+    last_line_ = header;
+    // The count is not trusted: each particle line takes at least 2 bytes, and the particles are
+    // grown as they are read, never allocated from the count.
+    if (const auto left = data_.remaining();
+        left && static_cast<double>(n) * 2.0 > static_cast<double>(*left))
+      data_.fail(fmt::format("truncated frame: particle count {} is more than the rest of the "
+                             "file can hold ({} bytes)",
+                             n, *left),
+                 "a count matching the particle lines that follow");
+    f.particles.reserve(static_cast<std::size_t>(std::min(n, 1L << 20)));
     for (long k = 0; k < n; ++k) {
       if (!data_.next(line))
         data_.fail(
@@ -68,7 +85,7 @@ class MercuryDpmSource final : public FrameSource {
                         header, n, k));
       const auto v =
           data_.numbers(line, 14, "particle line (x y z vx vy vz r a1 a2 a3 wx wy wz s)");
-      RawParticle& p = f.particles[static_cast<std::size_t>(k)];
+      RawParticle& p = f.particles.emplace_back();
       p.id = k;
       p.position = {v[0], v[1], v[2]};
       p.velocity = {v[3], v[4], v[5]};
@@ -124,6 +141,8 @@ class MercuryDpmSource final : public FrameSource {
   }
 
   LineReader data_, fstat_;
+  double last_t_ = 0.0;
+  long last_line_ = 0;  // header line of the previous frame (0: none yet)
 };
 
 std::string strip(const std::string& name, const std::string& ext) {
@@ -136,6 +155,10 @@ std::string strip(const std::string& name, const std::string& ext) {
 
 std::unique_ptr<FrameSource> open_mercurydpm(const std::string& name) {
   const std::string stem = strip(strip(name, ".data"), ".fstat");
+  std::error_code ec;
+  if (std::filesystem::is_directory(name, ec))
+    throw ConfigError(name, 0, "--from mercurydpm", "", "is a directory",
+                      "NAME of NAME.data and NAME.fstat");
   return std::make_unique<MercuryDpmSource>(stem + ".data", stem + ".fstat");
 }
 

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "sift/coupling/case/case_reader.hpp"
 #include "sift/coupling/interop/frame_source.hpp"
@@ -39,6 +40,54 @@ void write_cg_and_fit(RunFile& out, const Case& c, cg::CgAccumulator& acc) {
   write_fit_group(out.root(), c, a);
 }
 
+// Every window must have received samples: an empty one would silently be missing from /cg and
+// /fit (a steady window between two stored frames, frames that stop before the windows do).
+void check_windows_sampled(cg::CgAccumulator& acc, const Case& c, const std::string& source) {
+  int transient = 0;
+  for (const auto& r : acc.results()) {
+    if (!r.window.steady) ++transient;
+    if (r.samples > 0) continue;
+    const double t0 = c.units.to_user(r.window.t0, Dim::time),
+                 t1 = c.units.to_user(r.window.t1, Dim::time);
+    throw ConfigError(source, 0, r.window.steady ? "cg.steady_window" : "cg.windows", "",
+                      r.window.steady
+                          ? fmt::format("the steady window [{:.6g}, {:.6g}] has no sample", t0, t1)
+                          : fmt::format("transient window {} [{:.6g}, {:.6g}] has no sample",
+                                        transient, t0, t1),
+                      "windows that the input's frames reach, each holding at least one frame");
+  }
+}
+
+// A stored frame as `sift run` writes it: finite particles, contacts naming particles of the
+// frame, times increasing. Anything else is refused, naming the frame and the particle.
+void check_stored_frame(const Frame& f, const std::string& run_file, const std::string& name,
+                        double previous_t) {
+  const std::string where = "/dem/frames/" + name;
+  if (!std::isfinite(f.t) || !(f.t > previous_t))
+    throw IoError(run_file, where,
+                  fmt::format("time {} is not after the previous frame's {}", f.t, previous_t));
+  for (std::size_t k = 0; k < f.size(); ++k)
+    if (!f.position[k].allFinite() || !f.velocity[k].allFinite() || !std::isfinite(f.radius[k]) ||
+        !std::isfinite(f.mass[k]) || !(f.radius[k] > 0.0) || !(f.mass[k] >= 0.0) ||
+        f.species[k] < small || f.species[k] > base)
+      throw IoError(run_file, where,
+                    fmt::format("particle {}: position ({}, {}, {}), velocity ({}, {}, {}), "
+                                "radius {}, mass {}, species {}: not a finite particle",
+                                k, f.position[k].x(), f.position[k].y(), f.position[k].z(),
+                                f.velocity[k].x(), f.velocity[k].y(), f.velocity[k].z(),
+                                f.radius[k], f.mass[k], f.species[k]));
+  const auto n = static_cast<long>(f.size());
+  for (std::size_t k = 0; k < f.contacts.size(); ++k) {
+    const Contact& ct = f.contacts[k];
+    if (ct.i < 0 || ct.i >= n || (ct.j >= n || (ct.j < 0 && ct.j != Contact::floor_wall)) ||
+        !ct.force.allFinite() || !ct.point.allFinite())
+      throw IoError(run_file, where + "/contacts",
+                    fmt::format("contact {} (particles {} and {} of {}) is not a contact of this "
+                                "frame's particles",
+                                k, ct.i, ct.j, n));
+  }
+}
+
 }  // namespace
 
 int run_cg_job(const std::string& run_file, const std::vector<std::string>& sets,
@@ -47,6 +96,10 @@ int run_cg_job(const std::string& run_file, const std::vector<std::string>& sets
     if (s.rfind("cg.", 0) != 0)
       throw ConfigError("--set", 0, s.substr(0, s.find('=')), "",
                         "sift cg changes only the coarse-graining", "cg.* keys");
+  if (run_file.ends_with(".partial"))
+    throw ConfigError(run_file, 0, "", "", "a run file still being written, or left by an "
+                      "interrupted run (.partial)",
+                      "a complete run file: finish it with `sift run CASE -o NAME.h5 --resume`");
   h5::File in(run_file, h5::File::Mode::read_only);
   const h5::Group src = in.root();
   if (!src.has_attr("case_toml"))
@@ -61,11 +114,19 @@ int run_cg_job(const std::string& run_file, const std::vector<std::string>& sets
   progress.begin("cg", 0, static_cast<double>(names.size()), " frames");
   long used = 0;
   for (std::size_t k = 0; k < names.size(); ++k) {
+  double previous_t = -std::numeric_limits<double>::infinity();
     if (!src.exists("dem/frames/" + names[k] + "/contacts"))
+    // Frames are named 000000, 000001, ... (frames_writer); another group is not skipped.
+    if (names[k].size() != 6 ||
+        !std::all_of(names[k].begin(), names[k].end(), [](char ch) { return ch >= '0' && ch <= '9'; }))
+      throw IoError(run_file, "/dem/frames/" + names[k],
+                    "unexpected group among the frames (named 000000, 000001, ...)");
       throw IoError(run_file, "/dem/frames/" + names[k] + "/contacts",
                     "frame has no contacts (run with output.contacts = true)");
     const Frame f = read_frame(src, names[k], c.units.length(), c.units.time(), c.units.mass());
     if (acc.wants(f.t)) {
+    check_stored_frame(f, run_file, names[k], previous_t);
+    previous_t = f.t;
       acc.add(f);
       ++used;
     }
@@ -73,6 +134,7 @@ int run_cg_job(const std::string& run_file, const std::vector<std::string>& sets
   }
   progress.finish();
 
+  check_windows_sampled(acc, c, run_file);
   RunFile out(o.output, o.force);
   out.write_header(c);
   out.root().set_attr("source_run", run_file);
@@ -124,6 +186,7 @@ int run_cg_from_job(const ForeignRun& run, const JobOptions& o) {
                   "no frames in the input");
 
   RunFile out(o.output, o.force);
+  check_windows_sampled(acc, c, run.inputs.front());
   out.write_header(c);
   out.root().set_attr("source_format", format_name(format));
   std::string files;

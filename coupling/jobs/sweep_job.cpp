@@ -150,8 +150,14 @@ int run_sweep_job(const std::string& sweep_file, const SweepOptions& o) {
   }
   run_plot_script("plot_sweep.py", {h5_path, (fs::path(dir) / "plots").string()}, o.quiet);
   fmt::print(o.out, "{}\nsummary: {}\n", table, h5_path);
-  if (summary->failed > 0) return 3;
-  return summary->verdict_fail > 0 ? 1 : 0;
+  // The last line says what the exit status means: under mpirun a non-zero status is followed by
+  // the launcher's own banner, which reads like a crash (docs/sweep.md).
+  const int status = summary->failed > 0 ? 3 : summary->verdict_fail > 0 ? 1 : 0;
+  fmt::print(o.out, "sweep: {} runs, {} complete, {} failed, {} verdict(s) failed, exit {}\n",
+             plan.points.size(), summary->done + summary->skipped, summary->failed,
+             summary->verdict_fail, status);
+  std::fflush(o.out);
+  return status;
 }
 
 }  // namespace sift::coupling

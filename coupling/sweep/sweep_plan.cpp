@@ -90,6 +90,7 @@ Plan read_plan(const std::string& sweep_file, int threads_override) {
   p.sweep_file = sweep_file;
   const toml::table root = parse_toml(read_text_file(sweep_file, "sweep file"), sweep_file);
   std::map<std::string, int> line_of_key;  // for errors in a run's case caused by a sweep value
+  std::map<std::string, std::pair<std::string, int>> first;  // key -> its table and line
   for (const auto& [k, node] : root) {
     const std::string key(k.str());
     if (key == "base") {
@@ -113,6 +114,16 @@ Plan read_plan(const std::string& sweep_file, int threads_override) {
         throw ConfigError(sweep_file, line_of(node), key, toml_text(node), "expected a table",
                           fmt::format("[{}] with dotted case keys", key));
       for (const auto& [dotted, value] : flatten(*node.as_table())) {
+        // Each key once over [set] and [axes]: otherwise one value silently wins.
+        if (const auto it = first.find(dotted); it != first.end()) {
+          std::pair<std::string, int> a = it->second, b{key, line_of(*value)};
+          if (b.second < a.second) std::swap(a, b);
+          throw ConfigError(sweep_file, b.second, dotted, "",
+                            fmt::format("given in [{}] at line {} and again in [{}] at line {}",
+                                        a.first, a.second, b.first, b.second),
+                            "each key once, in [set] (fixed) or in [axes] (varied)");
+        }
+        first.emplace(dotted, std::make_pair(key, line_of(*value)));
         line_of_key[dotted] = line_of(*value);
         if (key == "set") {
           p.fixed.push_back(dotted + "=" + toml_text(*value));

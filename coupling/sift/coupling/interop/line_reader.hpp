@@ -2,7 +2,9 @@
 // Reading another code's text output line by line, knowing the file and line of every record so
 // that a bad one is reported as FILE:LINE (ConfigError, exit 2). Numbers are parsed strictly:
 // a token that is not a whole number is an error, not a zero.
+#include <cstdint>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -11,13 +13,18 @@ namespace sift::coupling::interop {
 
 class LineReader {
  public:
-  explicit LineReader(std::string path);  // IoError if it cannot be opened
+  static constexpr std::size_t max_line = std::size_t{1} << 20;  // longer lines are an error
+
+  explicit LineReader(std::string path);  // ConfigError if missing, a directory or unreadable
 
   // The next line; false at the end of the file.
   bool next(std::string& line);
   // Puts the last line back (one line of look-ahead).
   void unread();
   long line() const { return line_; }
+  // Bytes left after the current line (unknown for a pipe or a device): an upper bound on what a
+  // count announced by a header can be, checked before anything is allocated from it.
+  std::optional<std::uintmax_t> remaining();
   const std::string& path() const { return path_; }
 
   // Whitespace-separated tokens of the current line as numbers; `expected` columns exactly (or
@@ -29,6 +36,8 @@ class LineReader {
   std::string path_;
   std::ifstream in_;
   std::string last_;
+  std::vector<char> buf_;
+  std::optional<std::uintmax_t> size_;
   bool pushed_back_ = false;
   long line_ = 0;
 };
