@@ -2,19 +2,71 @@
 
 #include <hdf5.h>
 
+#include <csignal>
+#include <fmt/core.h>
+
 #include <type_traits>
 
 #include "sift/error.hpp"
 
 namespace sift::h5 {
 
+WriteError::WriteError(std::string path, std::string object, std::string problem)
+    : std::runtime_error(object.empty() ? fmt::format("{}: {}", path, problem)
+                                        : fmt::format("{}: {}: {}", path, object, problem)),
+      path_(std::move(path)),
+      object_(std::move(object)) {}
+
 namespace {
 
-// HDF5 prints its own error stack to stderr by default; sift reports errors itself.
+// HDF5 prints its own error stack to stderr by default; sift reports errors itself. It also
+// closes every file still open when the process exits; after a close that failed (a full disk)
+// HDF5 1.10 keeps the half-freed file's id and that second close crashes, so sift, whose files
+// are all closed by their owners, turns that off (H5dont_atexit must precede any other call).
 struct SilenceHdf5 {
-  SilenceHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+  SilenceHdf5() {
+    H5dont_atexit();
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
 };
 const SilenceHdf5 silence_hdf5;
+
+// HDF5's reason for the failure just reported, from its error stack: the system error of the
+// lowest level where there is one ("File too large (errno 27)"), else the innermost message.
+std::string hdf5_reason() {
+  std::vector<std::string> descs;
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_DOWNWARD,
+      [](unsigned, const H5E_error2_t* e, void* data) -> herr_t {
+        if (e && e->desc) static_cast<std::vector<std::string>*>(data)->emplace_back(e->desc);
+        return 0;
+      },
+      &descs);
+  H5Eclear2(H5E_DEFAULT);
+  for (auto it = descs.rbegin(); it != descs.rend(); ++it) {
+    const auto en = it->find("errno = ");
+    if (en == std::string::npos) continue;
+    const auto msg = it->find("error message = '", en);
+    const std::string number = it->substr(en + 8, it->find_first_not_of("0123456789", en + 8) - en - 8);
+    if (msg == std::string::npos) return "errno " + number;
+    const auto start = msg + 17, end = it->find('\'', start);
+    return fmt::format("{} (errno {})", it->substr(start, end - start), number);
+  }
+  return descs.empty() ? std::string() : descs.back();
+}
+
+[[noreturn]] void write_failed(const std::string& file, const std::string& object,
+                               const std::string& what) {
+  const std::string reason = hdf5_reason();
+  throw WriteError(file, object, reason.empty() ? what : what + ": " + reason);
+}
+
+// A negative HDF5 status (herr_t, htri_t or hid_t) in a write is a WriteError.
+template <class R>
+R checked(R status, const std::string& file, const std::string& object, const char* what) {
+  if (status < 0) write_failed(file, object, what);
+  return status;
+}
 
 int close_file(std::int64_t id) { return H5Fclose(id); }
 int close_group(std::int64_t id) { return H5Gclose(id); }
@@ -39,10 +91,23 @@ std::uint64_t element_count(const Dims& dims) {
   return n;
 }
 
-Handle simple_space(const Dims& dims) {
-  if (dims.empty()) return Handle(H5Screate(H5S_SCALAR), close_space);
+Handle simple_space(const Dims& dims, const std::string& file, const std::string& object) {
+  if (dims.empty())
+    return Handle(checked(H5Screate(H5S_SCALAR), file, object, "cannot create dataspace"),
+                  close_space);
   auto h = to_hsize(dims);
-  return Handle(H5Screate_simple(static_cast<int>(h.size()), h.data(), nullptr), close_space);
+  return Handle(checked(H5Screate_simple(static_cast<int>(h.size()), h.data(), nullptr), file,
+                        object, "cannot create dataspace"),
+                close_space);
+}
+
+// A link-creation property list that creates missing intermediate groups.
+Handle intermediate_lcpl(const std::string& file, const std::string& object) {
+  Handle lcpl(checked(H5Pcreate(H5P_LINK_CREATE), file, object, "cannot create property list"),
+              close_plist);
+  checked(H5Pset_create_intermediate_group(lcpl.id(), 1), file, object,
+          "cannot set property list");
+  return lcpl;
 }
 
 template <class T>
@@ -50,18 +115,20 @@ void write_dataset(const Group& g, const std::string& name, std::span<const T> d
                    const Dims& dims, const std::string& object) {
   if (element_count(dims) != data.size())
     throw IoError(g.file_path(), object, "shape does not match the number of values");
-  if (g.exists(name) && H5Ldelete(g.id(), name.c_str(), H5P_DEFAULT) < 0)
-    throw IoError(g.file_path(), object, "cannot replace the existing dataset");
-  Handle space = simple_space(dims);
-  Handle lcpl(H5Pcreate(H5P_LINK_CREATE), close_plist);
-  H5Pset_create_intermediate_group(lcpl.id(), 1);
-  Handle dset(H5Dcreate2(g.id(), name.c_str(), native_type<T>(), space.id(), lcpl.id(),
-                         H5P_DEFAULT, H5P_DEFAULT),
+  const std::string& file = g.file_path();
+  if (g.exists(name))
+    checked(H5Ldelete(g.id(), name.c_str(), H5P_DEFAULT), file, object,
+            "cannot replace the existing dataset");
+  Handle space = simple_space(dims, file, object);
+  Handle lcpl = intermediate_lcpl(file, object);
+  Handle dset(checked(H5Dcreate2(g.id(), name.c_str(), native_type<T>(), space.id(), lcpl.id(),
+                                 H5P_DEFAULT, H5P_DEFAULT),
+                      file, object, "cannot create dataset"),
               close_dataset);
-  if (!dset.valid()) throw IoError(g.file_path(), object, "cannot create dataset");
-  if (!data.empty() &&
-      H5Dwrite(dset.id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
-    throw IoError(g.file_path(), object, "cannot write dataset");
+  if (!data.empty())
+    checked(H5Dwrite(dset.id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()),
+            file, object, "cannot write dataset");
+  checked(dset.close(), file, object, "cannot close dataset");
 }
 
 template <class T>
@@ -84,12 +151,23 @@ std::vector<T> read_dataset(const Group& g, const std::string& name, Dims* dims,
 
 Handle create_attr(const Group& g, const std::string& name, hid_t type, const Dims& dims,
                    const std::string& object) {
-  if (H5Aexists(g.id(), name.c_str()) > 0) H5Adelete(g.id(), name.c_str());
-  Handle space = simple_space(dims);
-  Handle a(H5Acreate2(g.id(), name.c_str(), type, space.id(), H5P_DEFAULT, H5P_DEFAULT),
-           close_attr);
-  if (!a.valid()) throw IoError(g.file_path(), object, "cannot create attribute");
-  return a;
+  const std::string& file = g.file_path();
+  if (checked(H5Aexists(g.id(), name.c_str()), file, object, "cannot look up attribute") > 0)
+    checked(H5Adelete(g.id(), name.c_str()), file, object, "cannot replace attribute");
+  Handle space = simple_space(dims, file, object);
+  return Handle(checked(H5Acreate2(g.id(), name.c_str(), type, space.id(), H5P_DEFAULT,
+                                   H5P_DEFAULT),
+                        file, object, "cannot create attribute"),
+                close_attr);
+}
+
+// Creates attribute `name` of `type` and shape `dims`, writes `data` and closes it, every step
+// checked.
+void write_attr(const Group& g, const std::string& name, hid_t type, const Dims& dims,
+                const void* data, const std::string& object) {
+  Handle a = create_attr(g, name, type, dims, object);
+  checked(H5Awrite(a.id(), type, data), g.file_path(), object, "cannot write attribute");
+  checked(a.close(), g.file_path(), object, "cannot close attribute");
 }
 
 Handle open_attr(const Group& g, const std::string& name, const std::string& object) {
@@ -124,6 +202,12 @@ void Handle::reset() {
   id_ = -1;
 }
 
+int Handle::close() {
+  const int r = id_ >= 0 && close_ ? close_(id_) : 0;
+  id_ = -1;
+  return r;
+}
+
 std::string Group::object(const std::string& name) const {
   if (path_.empty() || path_ == "/") return "/" + name;
   return path_ + "/" + name;
@@ -131,10 +215,10 @@ std::string Group::object(const std::string& name) const {
 
 Group Group::require_group(const std::string& name) const {
   if (exists(name)) return open_group(name);
-  Handle lcpl(H5Pcreate(H5P_LINK_CREATE), close_plist);
-  H5Pset_create_intermediate_group(lcpl.id(), 1);
-  Handle g(H5Gcreate2(h_.id(), name.c_str(), lcpl.id(), H5P_DEFAULT, H5P_DEFAULT), close_group);
-  if (!g.valid()) throw IoError(file_, object(name), "cannot create group");
+  Handle lcpl = intermediate_lcpl(file_, object(name));
+  Handle g(checked(H5Gcreate2(h_.id(), name.c_str(), lcpl.id(), H5P_DEFAULT, H5P_DEFAULT), file_,
+                   object(name), "cannot create group"),
+           close_group);
   return Group(std::move(g), file_, object(name));
 }
 
@@ -200,25 +284,22 @@ Dims Group::shape(const std::string& name) const {
 }
 
 void Group::set_attr(const std::string& name, double v) const {
-  Handle a = create_attr(*this, name, H5T_NATIVE_DOUBLE, {}, object(name));
-  H5Awrite(a.id(), H5T_NATIVE_DOUBLE, &v);
+  write_attr(*this, name, H5T_NATIVE_DOUBLE, {}, &v, object(name));
 }
 void Group::set_attr(const std::string& name, std::int64_t v) const {
-  Handle a = create_attr(*this, name, H5T_NATIVE_INT64, {}, object(name));
-  H5Awrite(a.id(), H5T_NATIVE_INT64, &v);
+  write_attr(*this, name, H5T_NATIVE_INT64, {}, &v, object(name));
 }
 void Group::set_attr(const std::string& name, std::span<const double> v) const {
-  Handle a = create_attr(*this, name, H5T_NATIVE_DOUBLE, Dims{v.size()}, object(name));
-  H5Awrite(a.id(), H5T_NATIVE_DOUBLE, v.data());
+  write_attr(*this, name, H5T_NATIVE_DOUBLE, Dims{v.size()}, v.data(), object(name));
 }
 void Group::set_attr(const std::string& name, const std::string& v) const {
   // Variable-length UTF-8 strings: what h5py and other tools read as str.
-  Handle type(H5Tcopy(H5T_C_S1), close_type);
-  H5Tset_size(type.id(), H5T_VARIABLE);
-  H5Tset_cset(type.id(), H5T_CSET_UTF8);
-  Handle a = create_attr(*this, name, type.id(), {}, object(name));
+  const std::string obj = object(name);
+  Handle type(checked(H5Tcopy(H5T_C_S1), file_, obj, "cannot create string type"), close_type);
+  checked(H5Tset_size(type.id(), H5T_VARIABLE), file_, obj, "cannot create string type");
+  checked(H5Tset_cset(type.id(), H5T_CSET_UTF8), file_, obj, "cannot create string type");
   const char* p = v.c_str();
-  if (H5Awrite(a.id(), type.id(), &p) < 0) throw IoError(file_, object(name), "cannot write");
+  write_attr(*this, name, type.id(), {}, &p, obj);
 }
 
 bool Group::has_attr(const std::string& name) const {
@@ -261,10 +342,17 @@ std::string Group::attr_string(const std::string& name) const {
 }
 
 File::File(const std::string& path, Mode mode) : path_(path) {
+  if (mode != Mode::read_only) {
+    // A write past a file-size limit (ulimit -f) then fails with EFBIG, reported as a
+    // WriteError, instead of killing the process with SIGXFSZ.
+    static const bool xfsz_ignored = [] { return std::signal(SIGXFSZ, SIG_IGN) != SIG_ERR; }();
+    (void)xfsz_ignored;
+  }
   // Closing the file closes every object still open in it, so close() really releases the file
   // (and its lock) even while Group handles are alive; those then refer to nothing.
-  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), close_plist);
-  H5Pset_fclose_degree(fapl.id(), H5F_CLOSE_STRONG);
+  Handle fapl(checked(H5Pcreate(H5P_FILE_ACCESS), path, "", "cannot create property list"),
+              close_plist);
+  checked(H5Pset_fclose_degree(fapl.id(), H5F_CLOSE_STRONG), path, "", "cannot set property list");
   hid_t id = -1;
   switch (mode) {
     case Mode::create_truncate: id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id()); break;
@@ -274,18 +362,27 @@ File::File(const std::string& path, Mode mode) : path_(path) {
   }
   if (id < 0) {
     const bool creating = mode == Mode::create_truncate || mode == Mode::create_exclusive;
-    throw IoError(path, "", creating ? "cannot create HDF5 file" : "cannot open as an HDF5 file");
+    const std::string reason = hdf5_reason();
+    std::string what = creating ? "cannot create HDF5 file" : "cannot open as an HDF5 file";
+    if (!reason.empty()) what += " (" + reason + ")";
+    throw IoError(path, "", what);
   }
   h_ = Handle(id, close_file);
 }
 
 Group File::root() const {
   Handle g(H5Gopen2(h_.id(), "/", H5P_DEFAULT), close_group);
+  if (!g.valid()) throw IoError(path_, "/", "cannot open the root group");
   return Group(std::move(g), path_, "/");
 }
 
 void File::flush() const {
-  if (H5Fflush(h_.id(), H5F_SCOPE_GLOBAL) < 0) throw IoError(path_, "", "cannot flush");
+  checked(H5Fflush(h_.id(), H5F_SCOPE_GLOBAL), path_, "", "cannot flush (write to disk)");
+}
+
+void File::close() {
+  if (!h_.valid()) return;
+  checked(h_.close(), path_, "", "cannot close (write what was still held to disk)");
 }
 
 }  // namespace sift::h5

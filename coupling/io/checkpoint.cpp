@@ -1,7 +1,15 @@
 #include "sift/coupling/io/checkpoint.hpp"
 
+#include <fcntl.h>
+#include <fmt/core.h>
+#include <unistd.h>
+
 #include <bit>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
+#include <map>
+#include <sstream>
 
 #include "sift/error.hpp"
 
@@ -29,7 +37,7 @@ std::string checkpoint_path(const std::string& run_file_path) {
 void write_checkpoint(const std::string& path, const dem::State& s, const std::string& case_toml,
                       const std::function<void(const h5::Group&)>& extra) {
   const std::string tmp = path + ".tmp";
-  {
+  try {
     h5::File f(tmp, h5::File::Mode::create_truncate);
     const h5::Group root = f.root();
     root.set_attr("case_toml", case_toml);
@@ -56,10 +64,72 @@ void write_checkpoint(const std::string& path, const dem::State& s, const std::s
     if (extra) extra(root);
     root.set_attr("complete", std::int64_t{1});
     f.flush();
+    f.close();
+    // On disk before it replaces the previous checkpoint (a crash right after the rename must
+    // not leave an empty file under the checkpoint's name).
+    const int fd = ::open(tmp.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0 || ::fsync(fd) != 0) {
+      const std::string why = std::strerror(errno);
+      if (fd >= 0) ::close(fd);
+      throw h5::WriteError(tmp, "", "cannot sync the checkpoint to disk: " + why);
+    }
+    ::close(fd);
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec)
+      throw h5::WriteError(tmp, "", "cannot rename the checkpoint into place: " + ec.message());
+  } catch (...) {
+    // The previous checkpoint stays as it was; the half-written one goes.
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw;
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw IoError(tmp, "", "cannot rename the checkpoint into place: " + ec.message());
+}
+
+namespace {
+
+// "table.key" -> "value" for every `key = value` line of a format_case text, under its
+// [table] header.
+std::map<std::string, std::string> case_entries(const std::string& text) {
+  std::map<std::string, std::string> out;
+  std::istringstream in(text);
+  std::string line, table;
+  auto trim = [](std::string s) {
+    const auto a = s.find_first_not_of(" \t\r");
+    if (a == std::string::npos) return std::string();
+    return s.substr(a, s.find_last_not_of(" \t\r") - a + 1);
+  };
+  while (std::getline(in, line)) {
+    const std::string l = trim(line);
+    if (l.empty() || l[0] == '#') continue;
+    if (l[0] == '[') {
+      table = trim(l.substr(1, l.find(']') == std::string::npos ? std::string::npos : l.find(']') - 1));
+      continue;
+    }
+    const auto eq = l.find('=');
+    if (eq == std::string::npos) continue;
+    const std::string key = trim(l.substr(0, eq));
+    out[table.empty() ? key : table + "." + key] = trim(l.substr(eq + 1));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string case_changes(const std::string& checkpoint_case, const std::string& current_case) {
+  const auto was = case_entries(checkpoint_case), now = case_entries(current_case);
+  std::string out;
+  auto add = [&](const std::string& s) { out += (out.empty() ? "" : "; ") + s; };
+  for (const auto& [key, value] : now) {
+    const auto it = was.find(key);
+    if (it == was.end())
+      add(fmt::format("{} = {} (not in the checkpoint's case)", key, value));
+    else if (it->second != value)
+      add(fmt::format("{} = {} (the checkpoint's case: {})", key, value, it->second));
+  }
+  for (const auto& [key, value] : was)
+    if (!now.count(key)) add(fmt::format("{} (the checkpoint's case: {}) is gone", key, value));
+  return out;
 }
 
 dem::State read_checkpoint(const std::string& path, std::string* case_toml,

@@ -20,16 +20,29 @@ std::string utc_timestamp() {
   return buf;
 }
 
-RunFile::RunFile(std::string path, bool force, bool resume)
-    : path_(std::move(path)), partial_(path_ + ".partial") {
+RunFile::RunFile(std::string path, bool force, bool resume, OutputLock lock)
+    : lock_(lock.held() ? std::move(lock) : (check_output_file(path, "the output"), OutputLock(path))),
+      path_(std::move(path)),
+      partial_(path_ + ".partial") {
   if (fs::exists(path_) && !force)
     throw IoError(path_, "", "exists; pass --force to overwrite it");
-  if (resume && fs::exists(partial_)) {
+  if (resume) {
+    if (!fs::exists(partial_))
+      throw IoError(partial_, "",
+                    "missing: --resume continues this file of the interrupted run and cannot "
+                    "without it (the checkpoint holds no root attributes or earlier frames); "
+                    "start over with --force");
     file_ = std::make_unique<h5::File>(partial_, h5::File::Mode::read_write);
     resumed_ = true;
   } else {
     file_ = std::make_unique<h5::File>(partial_, h5::File::Mode::create_truncate);
   }
+}
+
+OutputLock claim_output(const std::string& path, bool force, const std::string& what) {
+  check_output_file(path, what);
+  if (fs::exists(path) && !force) throw IoError(path, "", "exists; pass --force to overwrite it");
+  return OutputLock(path);
 }
 
 void RunFile::write_header(const Case& c) {

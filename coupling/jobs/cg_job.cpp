@@ -96,6 +96,7 @@ int run_cg_job(const std::string& run_file, const std::vector<std::string>& sets
     if (s.rfind("cg.", 0) != 0)
       throw ConfigError("--set", 0, s.substr(0, s.find('=')), "",
                         "sift cg changes only the coarse-graining", "cg.* keys");
+  OutputLock lock = claim_output(o.output, o.force);  // before the work, not after it
   if (run_file.ends_with(".partial"))
     throw ConfigError(run_file, 0, "", "", "a run file still being written, or left by an "
                       "interrupted run (.partial)",
@@ -135,7 +136,7 @@ int run_cg_job(const std::string& run_file, const std::vector<std::string>& sets
   progress.finish();
 
   check_windows_sampled(acc, c, run_file);
-  RunFile out(o.output, o.force);
+  RunFile out(o.output, o.force, false, std::move(lock));
   out.write_header(c);
   out.root().set_attr("source_run", run_file);
   write_cg_and_fit(out, c, acc);
@@ -147,6 +148,7 @@ int run_cg_job(const std::string& run_file, const std::vector<std::string>& sets
 
 int run_cg_from_job(const ForeignRun& run, const JobOptions& o) {
   using namespace interop;
+  OutputLock lock = claim_output(o.output, o.force);  // before the work, not after it
   const Format format = parse_format(run.format);
   const InteropSetup setup = read_interop_setup(run.config, run.sets);
   const Case& c = setup.c;
@@ -185,7 +187,7 @@ int run_cg_from_job(const ForeignRun& run, const JobOptions& o) {
     throw IoError(run.inputs.empty() ? std::string("sift cg") : run.inputs.front(), "",
                   "no frames in the input");
 
-  RunFile out(o.output, o.force);
+  RunFile out(o.output, o.force, false, std::move(lock));
   check_windows_sampled(acc, c, run.inputs.front());
   out.write_header(c);
   out.root().set_attr("source_format", format_name(format));

@@ -12,6 +12,7 @@
 #include "sift/coupling/io/cg_output.hpp"
 #include "sift/coupling/io/checkpoint.hpp"
 #include "sift/coupling/io/frames_writer.hpp"
+#include "sift/coupling/io/output_lock.hpp"
 #include "sift/coupling/io/run_file.hpp"
 #include "sift/coupling/jobs.hpp"
 #include "sift/coupling/pde_output.hpp"
@@ -63,9 +64,36 @@ void save(const std::string& path, const Case& c, const dem::Engine& engine,
 
 int run_case_job(const Case& c, const JobOptions& o) {
   const std::string ckpt = checkpoint_path(o.output);
-  if (o.resume && !std::filesystem::exists(ckpt))
+  // Every output path is checked before the DEM starts, not found wrong after it.
+  check_output_file(o.output, "-o");
+  check_output_file(ckpt, "the checkpoint");
+  if (c.output.frames_interval > 0) {
+    std::string xdmf_path = o.output;
+    if (xdmf_path.ends_with(".h5")) xdmf_path.resize(xdmf_path.size() - 3);
+    check_output_file(xdmf_path + ".xdmf", "the XDMF file beside -o");
+  }
+  check_output_dir(o.report_dir.empty() ? report_dir_for(o.output) : o.report_dir,
+                   o.report_dir.empty() ? "the report folder" : "--report");
+  // One writer per output: locked before anything of an earlier run is read or truncated.
+  OutputLock lock(o.output);
+  namespace fs = std::filesystem;
+  const std::string partial = o.output + ".partial";
+  if (o.resume && !fs::exists(ckpt))
     throw IoError(ckpt, "", "no checkpoint to resume from (run without --resume)");
-  RunFile out(o.output, o.force, o.resume);
+  if (!o.resume && !o.force && !fs::exists(o.output) &&
+      (fs::exists(partial) || fs::exists(ckpt))) {
+    std::string left = fs::exists(partial) ? partial : "";
+    if (fs::exists(ckpt)) left += (left.empty() ? "" : " and ") + ckpt;
+    throw IoError(o.output, "",
+                  fmt::format("an interrupted run of it left {}; continue it with --resume, or "
+                              "start over with --force (which replaces them)",
+                              left));
+  }
+  RunFile out(o.output, o.force, o.resume, std::move(lock));
+  if (!o.resume) {  // starting over: an old checkpoint must not be resumed into the new file
+    std::error_code ec;
+    fs::remove(ckpt, ec);
+  }
   const h5::Group root = out.root();
 
   dem::Engine engine(c.dem);
@@ -78,9 +106,15 @@ int run_case_job(const Case& c, const JobOptions& o) {
       acc.restore(g.open_group("cg_accumulator"));
       loop.next_frame = g.attr_int64("next_frame");
     });
-    if (stored_case != format_case(c))
-      throw ConfigError(c.path, 0, "", "", "the case differs from the one the checkpoint was made with",
-                        "resume with the same case and --set values");
+    if (const std::string now = format_case(c); stored_case != now) {
+      const std::string changes = case_changes(stored_case, now);
+      throw ConfigError(c.path, 0, "", "",
+                        fmt::format("the case differs from the one the checkpoint {} was made "
+                                    "with: {}",
+                                    ckpt, changes.empty() ? "(formatting only)" : changes),
+                        "resume with the same case and --set values, or start over (--force "
+                        "instead of --resume)");
+    }
     engine.restore_state(s);
   } else {
     out.write_header(c);

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "sift/coupling/case/case_reader.hpp"
+#include "sift/coupling/io/output_lock.hpp"
 #include "sift/coupling/io/plot_script.hpp"
 #include "sift/coupling/jobs.hpp"
 #include "sift/coupling/sweep/dispatch.hpp"
@@ -85,6 +86,13 @@ int print_plan(const Plan& plan, const std::string& dir, std::FILE* out) {
 int run_sweep_job(const std::string& sweep_file, const SweepOptions& o) {
   const std::string dir = o.output_dir.empty() ? default_dir(sweep_file) : o.output_dir;
   if (o.dry_run) return print_plan(read_plan(sweep_file, o.threads), dir, o.out);
+  // The output folder and the summary's paths, checked before any run starts.
+  check_output_dir(dir, o.output_dir.empty() ? "the sweep's output folder" : "-o");
+  if (fs::is_directory(dir)) {
+    for (const char* name : {"summary.h5", "summary.md"})
+      check_output_file((fs::path(dir) / name).string(), "the sweep summary");
+    check_output_dir((fs::path(dir) / "plots").string(), "the sweep's plots folder");
+  }
   std::optional<Summary> summary;
   Plan plan;
   bool interrupted = false;

@@ -3,12 +3,31 @@
 // in a move-only Handle; nothing outside common/h5 sees one. Errors become sift::IoError naming
 // the file and the object. Datasets are written whole, with their shape given explicitly, so
 // that an (nw x nz x 3 x 3) field is one call.
+//
+// Every HDF5 call that writes (create, write, flush, close) is checked where it happens: a
+// failure (disk full, file-size limit, I/O error) throws WriteError naming the file, the object
+// and HDF5's own reason (e.g. "errno = 28, No space left on device"). Opening a file for writing
+// ignores SIGXFSZ, so that a file-size limit (ulimit -f) is such an error, not a kill.
 #include <cstdint>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace sift::h5 {
+
+// A write HDF5 could not carry out: the file is damaged from this point on and the run cannot go
+// on. Deliberately not an IoError (bad input, exit status 2): a run that fails this way is a
+// failed run (exit status 3).
+class WriteError : public std::runtime_error {
+ public:
+  WriteError(std::string path, std::string object, std::string problem);
+  const std::string& path() const { return path_; }
+  const std::string& object() const { return object_; }
+
+ private:
+  std::string path_, object_;
+};
 
 using Dims = std::vector<std::uint64_t>;
 
@@ -23,6 +42,8 @@ class Handle {
   Handle& operator=(const Handle&) = delete;
   ~Handle() { reset(); }
   void reset();
+  // Closes now and returns HDF5's status (negative: the close, and so a pending write, failed).
+  int close();
   std::int64_t id() const { return id_; }
   bool valid() const { return id_ >= 0; }
 
@@ -84,8 +105,11 @@ class File {
   enum class Mode { create_truncate, create_exclusive, read_only, read_write };
   File(const std::string& path, Mode mode);
   Group root() const;
+  // Throws WriteError when HDF5 cannot write what it still holds.
   void flush() const;
-  void close() { h_.reset(); }
+  void close();
+  // Closes without checking, for error paths (the destructor does the same).
+  void abandon() { h_.reset(); }
   const std::string& path() const { return path_; }
 
  private:

@@ -13,7 +13,8 @@ namespace sift::coupling {
 std::string checkpoint_path(const std::string& run_file_path);
 
 // `extra` lets the caller add its own groups (e.g. coarse-graining accumulators) to the same
-// file before it is renamed into place.
+// file before it is renamed into place. A write that fails (h5::WriteError, e.g. a full disk)
+// removes the temporary file and leaves the previous checkpoint as it was.
 void write_checkpoint(const std::string& path, const dem::State& s, const std::string& case_toml,
                       const std::function<void(const h5::Group&)>& extra = {});
 
@@ -21,5 +22,10 @@ void write_checkpoint(const std::string& path, const dem::State& s, const std::s
 // or incomplete.
 dem::State read_checkpoint(const std::string& path, std::string* case_toml = nullptr,
                            const std::function<void(const h5::Group&)>& extra = {});
+
+// The keys whose values differ between two resolved case texts (format_case: `key = value`
+// lines under [table] headers), as "dem.t_end = 200.0 (the checkpoint's case: 300.0); ...";
+// empty when every key has the same value.
+std::string case_changes(const std::string& checkpoint_case, const std::string& current_case);
 
 }  // namespace sift::coupling

@@ -6,15 +6,18 @@
 #include <string>
 
 #include "sift/coupling/case/case.hpp"
+#include "sift/coupling/io/output_lock.hpp"
 #include "sift/h5/h5.hpp"
 
 namespace sift::coupling {
 
 class RunFile {
  public:
-  // Refuses (IoError) to replace an existing `path` unless `force`. With `resume`, reopens an
-  // existing NAME.h5.partial instead of starting a new one.
-  RunFile(std::string path, bool force, bool resume = false);
+  // Refuses (IoError) to replace an existing `path` unless `force`. With `resume`, reopens the
+  // existing NAME.h5.partial instead of starting a new one (IoError if it is missing). Holds the
+  // output's lock (OutputLock) for its whole life, taking it before anything is touched unless
+  // the caller passes the one it already holds for `path`; a writer holding it refuses this one.
+  RunFile(std::string path, bool force, bool resume = false, OutputLock lock = {});
   RunFile(const RunFile&) = delete;
   RunFile& operator=(const RunFile&) = delete;
 
@@ -31,11 +34,16 @@ class RunFile {
   bool resumed() const { return resumed_; }
 
  private:
+  OutputLock lock_;  // first: released after the file is closed
   std::string path_, partial_;
   std::unique_ptr<h5::File> file_;
   bool committed_ = false;
   bool resumed_ = false;
 };
+
+// For a job that works long before it writes: checks that `path` can be written (and needs
+// `force` if it exists) and takes its lock, to pass to RunFile later. IoError if not.
+OutputLock claim_output(const std::string& path, bool force, const std::string& what = "-o");
 
 // Current UTC time as ISO 8601, for the `created` attribute.
 std::string utc_timestamp();

@@ -1,0 +1,220 @@
+// Output paths are checked before any work starts (a directory for -o, a file for --report, a
+// file for sift sweep -o): exit 2 at once naming the path, never after the whole run. Leftovers
+// of an interrupted run are never silently replaced. The output lock, and the case diff of a
+// refused resume. (Concurrent runs, interrupted runs and a full disk: output_integrity_slow_test.)
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+
+#include "cli/support/run_sift.hpp"
+#include "sift/coupling/case/case_reader.hpp"
+#include "sift/coupling/io/checkpoint.hpp"
+#include "sift/coupling/io/output_lock.hpp"
+#include "sift/error.hpp"
+#include "sift/h5/h5.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// run_sift with a time limit: a check that comes only after the run (quick.toml's full DEM takes
+// minutes) shows up as status 124, not as a hung test.
+SiftResult run_within(int seconds, const std::string& args) {
+  const std::string cmd = "CI=true timeout " + std::to_string(seconds) + " " + SIFT_EXE + " " +
+                          args + " 2>&1";
+  SiftResult r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+}  // namespace
+
+TEST_CASE("an output path that is a directory is refused before any work", "[cli][output]") {
+  const fs::path dir = scratch_dir("out_is_dir");
+  const fs::path target = dir / "target";
+  fs::create_directories(target);
+  SECTION("sift run -o DIR --force") {
+    const auto r = run_within(60, "run " + case_path("quick.toml") + " -o " + target.string() +
+                                      " --force -q");
+    INFO(r.output);
+    CHECK(r.status == 2);
+    CHECK(has(r.output, target.string() + ": -o names a directory"));
+  }
+  SECTION("sift pde -o DIR --force") {
+    const auto r = run_within(60, "pde " + case_path("pde-homogeneous.toml") + " -o " +
+                                      target.string() + " --force -q");
+    INFO(r.output);
+    CHECK(r.status == 2);
+    CHECK(has(r.output, target.string() + ": the output names a directory"));
+    CHECK_FALSE(fs::exists(target.string() + ".partial"));
+  }
+  SECTION("sift cg RUN -o DIR --force: before the input is even read") {
+    const fs::path in = dir / "in.h5";
+    { sift::h5::File f(in.string(), sift::h5::File::Mode::create_truncate); }
+    const auto r = run_within(60, "cg " + in.string() + " -o " + target.string() + " --force -q");
+    INFO(r.output);
+    CHECK(r.status == 2);
+    CHECK(has(r.output, target.string() + ": -o names a directory"));
+  }
+  SECTION("sift cg RUN -o EXISTING without --force: before the input is read") {
+    const fs::path in = dir / "in.h5", existing = dir / "existing.h5";
+    { sift::h5::File f(in.string(), sift::h5::File::Mode::create_truncate); }
+    std::ofstream(existing) << "x";
+    const auto r = run_within(60, "cg " + in.string() + " -o " + existing.string() + " -q");
+    INFO(r.output);
+    CHECK(r.status == 2);
+    CHECK(has(r.output, existing.string() + ": exists; pass --force"));
+  }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("sift run --report naming an existing file is refused before the DEM starts", "[cli][output]") {
+  const fs::path dir = scratch_dir("report_is_file");
+  const fs::path report = dir / "report", out = dir / "out.h5";
+  std::ofstream(report) << "not a folder\n";
+  const auto r = run_within(60, "run " + case_path("quick.toml") + " -o " + out.string() +
+                                    " --report " + report.string() + " -q");
+  INFO(r.output);
+  CHECK(r.status == 2);
+  CHECK(has(r.output, report.string() + ": --report names an existing file"));
+  CHECK_FALSE(fs::exists(out.string() + ".partial"));  // nothing started
+  CHECK(slurp(report) == "not a folder\n");
+  fs::remove_all(dir);
+}
+
+TEST_CASE("sift sweep -o naming a file is refused with exit 2 before any run", "[cli][output][sweep]") {
+  const fs::path dir = scratch_dir("sweep_out_file");
+  const fs::path sweep = dir / "study.toml", out = dir / "out";
+  std::ofstream(sweep) << "base = \"" << case_path("quick.toml") << "\"\n[axes]\n\"dem.seed\" = [1, 2]\n";
+  std::ofstream(out) << "a file\n";
+  const auto r = run_within(60, "sweep " + sweep.string() + " -o " + out.string() + " -q");
+  INFO(r.output);
+  CHECK(r.status == 2);
+  CHECK(has(r.output, out.string() + ": -o names an existing file"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("the leftovers of an interrupted run are not replaced without --resume or --force",
+          "[cli][output]") {
+  const fs::path dir = scratch_dir("leftovers");
+  const std::string out = (dir / "run.h5").string();
+  std::ofstream(out + ".partial") << "partial bytes";
+  std::ofstream(dir / "run.ckpt.h5") << "checkpoint bytes";
+  const auto r = run_within(60, "run " + case_path("quick.toml") + " -o " + out + " -q");
+  INFO(r.output);
+  CHECK(r.status == 2);
+  CHECK(has(r.output, out + ".partial"));
+  CHECK(has(r.output, (dir / "run.ckpt.h5").string()));
+  CHECK(has(r.output, "--resume"));
+  CHECK(has(r.output, "--force"));
+  CHECK(slurp(out + ".partial") == "partial bytes");
+  CHECK(slurp(dir / "run.ckpt.h5") == "checkpoint bytes");
+  CHECK_FALSE(fs::exists(out + ".lock"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("sift run --resume without the interrupted run's .partial is refused naming it", "[cli][output]") {
+  const fs::path dir = scratch_dir("resume_no_partial");
+  const std::string out = (dir / "run.h5").string();
+  std::ofstream(dir / "run.ckpt.h5") << "checkpoint bytes";
+  const auto r = run_within(60, "run " + case_path("quick.toml") + " -o " + out + " --resume -q");
+  INFO(r.output);
+  CHECK(r.status == 2);
+  CHECK(has(r.output, out + ".partial: missing"));
+  CHECK_FALSE(fs::exists(out));
+  CHECK(slurp(dir / "run.ckpt.h5") == "checkpoint bytes");
+  fs::remove_all(dir);
+}
+
+TEST_CASE("an output lock held elsewhere refuses a second writer naming the holder's PID",
+          "[output][lock]") {
+  using sift::coupling::OutputLock;
+  const fs::path dir = scratch_dir("lock");
+  const std::string out = (dir / "run.h5").string();
+  {
+    OutputLock a(out);
+    REQUIRE(a.held());
+    CHECK(fs::exists(out + ".lock"));
+    // flock locks belong to the open file, so a second lock in this process conflicts too
+    try {
+      OutputLock b(out);
+      FAIL("a second lock was granted");
+    } catch (const sift::IoError& e) {
+      CHECK(has(e.what(), out + ": is being written by another sift process"));
+      CHECK(has(e.what(), "PID " + std::to_string(::getpid())));
+    }
+  }
+  CHECK_FALSE(fs::exists(out + ".lock"));  // released: removed
+  // A lock file left by a process that died (its lock died with it) does not block.
+  std::ofstream(out + ".lock") << "999999\n";
+  {
+    OutputLock c(out);
+    CHECK(c.held());
+    CHECK(slurp(out + ".lock") == std::to_string(::getpid()) + "\n");
+  }
+  // A lock held by another process.
+  int ready[2];
+  REQUIRE(::pipe(ready) == 0);
+  const pid_t child = ::fork();
+  if (child == 0) {
+    try {
+      OutputLock held(out);
+      char c = 'x';
+      (void)!::write(ready[1], &c, 1);
+      ::pause();
+    } catch (...) {
+    }
+    ::_exit(0);
+  }
+  char c;
+  REQUIRE(::read(ready[0], &c, 1) == 1);
+  CHECK_THROWS_WITH(OutputLock(out), Catch::Contains("PID " + std::to_string(child)));
+  ::kill(child, SIGKILL);
+  ::waitpid(child, nullptr, 0);
+  CHECK_NOTHROW(OutputLock(out));  // the holder died: free again
+  ::close(ready[0]);
+  ::close(ready[1]);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a refused resume names each changed key with both values", "[output][checkpoint]") {
+  using namespace sift::coupling;
+  const std::string quick = case_path("quick.toml");
+  const std::vector<std::string> base = {"cg.steady_window=[6,10]", "cg.windows.length=2",
+                                         "cg.windows.stop=8"};
+  auto with = [&](std::vector<std::string> sets) {
+    sets.insert(sets.end(), base.begin(), base.end());
+    return format_case(read_case(quick, sets));
+  };
+  const std::string was = with({"dem.t_end=10"});
+  const std::string now = with({"dem.t_end=12", "cg.kernel=gauss"});
+  CHECK(case_changes(was, was).empty());
+  const std::string d = case_changes(was, now);
+  INFO(d);
+  CHECK(has(d, "dem.t_end = 12"));
+  CHECK(has(d, "(the checkpoint's case: 10"));
+  CHECK(has(d, "cg.kernel = \"gauss\""));
+  CHECK_FALSE(has(d, "dem.angle"));
+}
