@@ -70,11 +70,16 @@ SolverError::SolverError(std::string name, double t, int flag, std::string flag_
       flag_(flag) {}
 
 SimulationError::SimulationError(double t, long long step, long long particle,
-                                 std::string what_happened)
-    : std::runtime_error(fmt::format("simulation stopped at t = {:.6g} (step {}), particle {}: {}",
-                                     t, step, particle, what_happened)),
+                                 std::string what_happened, std::string time_unit)
+    : std::runtime_error(
+          particle >= 0
+              ? fmt::format("simulation stopped at t = {:.6g}{} (step {}), particle {}: {}", t,
+                            time_unit, step, particle, what_happened)
+              : fmt::format("simulation stopped at t = {:.6g}{} (step {}): {}", t, time_unit, step,
+                            what_happened)),
       t_(t),
       step_(step),
-      particle_(particle) {}
+      particle_(particle),
+      what_happened_(std::move(what_happened)) {}
 
 }  // namespace sift

@@ -1,5 +1,7 @@
 #include "sift/progress.hpp"
 
+#include <exception>
+
 #include <fmt/core.h>
 #include <unistd.h>
 
@@ -29,21 +31,23 @@ Progress::Progress(Style style, std::FILE* out, double plain_interval_s)
     : style_(style), out_(out), plain_interval_s_(plain_interval_s) {}
 
 Progress::~Progress() {
-  if (active_) finish();
+  if (active_) stop(std::uncaught_exceptions() > 0 ? "failed" : "");
 }
 
 void Progress::begin(const std::string& phase, double t_begin, double t_end,
-                     const std::string& unit) {
+                     const std::string& unit, const std::string& time_unit) {
   if (active_) finish();
   phase_ = phase;
   unit_ = unit;
-  t_begin_ = t_begin;
+  time_unit_ = unit.empty() ? time_unit : "";
+  t_begin_ = t_last_ = t_begin;
   t_end_ = t_end;
   start_ = last_print_ = clock::now();
   active_ = true;
 }
 
 void Progress::update(double t) {
+  t_last_ = t;
   if (style_ == Style::quiet || !active_) return;
   const auto now = clock::now();
   const double since = std::chrono::duration<double>(now - last_print_).count();
@@ -59,7 +63,13 @@ void Progress::finish() {
   active_ = false;
 }
 
-void Progress::print(double t, bool final) {
+void Progress::stop(const std::string& why) {
+  if (!active_) return;
+  if (style_ != Style::quiet) print(t_last_, true, why.empty() ? "stopped" : why);
+  active_ = false;
+}
+
+void Progress::print(double t, bool final, const std::string& why) {
   const double elapsed = std::chrono::duration<double>(clock::now() - start_).count();
   const double done = t - t_begin_;
   const double total = t_end_ - t_begin_;
@@ -69,11 +79,15 @@ void Progress::print(double t, bool final) {
   std::string line;
   // Simulated time reads "t = 12/600"; a count of things (a unit given) "3/15 runs".
   const char* what = unit_.empty() ? "t = " : "";
-  if (final) {
-    line = fmt::format("{}: done, {}{:.4g}{} in {}", phase_, what, t, unit_, format_seconds(elapsed));
+  const std::string& u = unit_.empty() ? time_unit_ : unit_;
+  if (final && !why.empty()) {
+    line = fmt::format("{}: {} at {}{:.4g}{} of {:.4g}{}, after {}", phase_, why, what, t, u,
+                       t_end_, u, format_seconds(elapsed));
+  } else if (final) {
+    line = fmt::format("{}: done, {}{:.4g}{} in {}", phase_, what, t, u, format_seconds(elapsed));
   } else {
     line = fmt::format("{}: {}{:.4g}/{:.4g}{} ({:.1f}%), {:.3g}{}/s, ETA {}", phase_, what, t,
-                       t_end_, unit_, percent, rate, unit_, format_seconds(eta));
+                       t_end_, u, percent, rate, u, format_seconds(eta));
   }
   if (style_ == Style::terminal) {
     fmt::print(out_, "\r\033[K{}{}", line, final ? "\n" : "");

@@ -7,6 +7,7 @@
 #include "sift/dem/scene/chute_scene.hpp"
 #include "sift/error.hpp"
 
+#include <fmt/core.h>
 #include <omp.h>
 
 #include <algorithm>
@@ -133,6 +134,12 @@ Engine::Engine(const DemParams& params, const Scene& scene)
   wxi_x_.assign(n_flow, 0.0);
   wxi_y_.assign(n_flow, 0.0);
   wxi_z_.assign(n_flow, 0.0);
+  energy_check_steps_ = std::max<long long>(
+      1, std::llround(energy_check_contact_times * params.contact_time / dt_));
+  watch_.limit = overlap_limit;
+  watch_.watch = overlap_watch;
+  // A collision's overlap grows for t_c/2; growth for longer than t_c is a blow-up.
+  watch_.growth_limit = std::max<long long>(2, std::llround(params.contact_time / dt_));
   rebuild();
   compute_forces<true>();
 }
@@ -170,10 +177,13 @@ void Engine::rebuild() {
   }
   springs.finish(static_cast<int>(p_.size()));
 
-  // Wrap into the box, then sort the flowing particles by cell (locality in the loops).
+  // Wrap into the box, then sort the flowing particles by cell (locality in the loops). The
+  // wraps' share of the potential energy is kept so that Energy sees unwrapped positions.
   for (int i = 0; i < nf; ++i) {
-    p_.x[i] -= box_.length * std::floor(p_.x[i] / box_.length);
-    p_.y[i] -= box_.width * std::floor(p_.y[i] / box_.width);
+    const double kx = std::floor(p_.x[i] / box_.length), ky = std::floor(p_.y[i] / box_.width);
+    p_.x[i] -= box_.length * kx;
+    p_.y[i] -= box_.width * ky;
+    unwrap_potential_ -= p_.mass[i] * (gravity_.x() * box_.length * kx + gravity_.y() * box_.width * ky);
   }
   const std::vector<int> perm = cell_order(p_, box_, cutoff_);
   p_.permute_prefix(perm);
@@ -265,11 +275,27 @@ void Engine::compute_forces() {
     ghost_phase(t);
   }
   recorded_ = Record;
-  if (worst > 0.0) throw_overlap();
+  OverlapWatch w = watch_;
+  w.growth = 0;  // a lone evaluation continues no growth
+  const OverlapWatch::Verdict v = w.observe(worst);
+  watch_.last = w.last, watch_.peak = w.peak;
+  if (v == OverlapWatch::Verdict::above_limit) throw_overlap(v);
 }
 
-void Engine::throw_overlap() const {
+void Engine::throw_overlap(OverlapWatch::Verdict why) const {
+  const std::string cause =
+      why == OverlapWatch::Verdict::keeps_growing
+          ? fmt::format("it grew at each of the last {} steps, longer than a contact lasts "
+                        "(t_c/dt = {}): a blow-up, not a soft contact (is dem.time_step too "
+                        "large for dem.contact_time?)",
+                        watch_.growth, watch_.growth_limit)
+          : fmt::format("above {:.0f}% of the smaller diameter, where no contact law holds: a "
+                        "blow-up, not a soft contact (is dem.time_step too large for "
+                        "dem.contact_time?)",
+                        100 * watch_.limit);
   const double L = box_.length, W = box_.width;
+  double worst = -1.0;
+  int wi = -1, wj = -2;  // wj: a partner's internal index, or -1 for the floor wall
   for (int i = 0; i < p_.n_flow; ++i) {
     auto check = [&](int j) {
       double dx = p_.x[i] - p_.x[j], dy = p_.y[i] - p_.y[j];
@@ -277,26 +303,99 @@ void Engine::throw_overlap() const {
       dx -= L * std::round(dx / L);
       dy -= W * std::round(dy / W);
       const double delta = p_.radius[i] + p_.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
-      if (delta > 0.2 * std::min(p_.radius[i], p_.radius[j]))
-        throw SimulationError(t_, step_, p_.id[i],
-                              "overlap " + std::to_string(delta) + " with particle " +
-                                  std::to_string(p_.id[j]) +
-                                  " exceeds 10% of the smaller diameter");
+      const double rel = delta / (2.0 * std::min(p_.radius[i], p_.radius[j]));
+      if (!(rel <= worst)) worst = rel, wi = i, wj = j;
     };
     for (int k = nl_.row[i]; k < nl_.row[i + 1]; ++k) check(nl_.j[k]);
     for (int k = nl_.base_row[i]; k < nl_.base_row[i + 1]; ++k) check(nl_.base_j[k]);
-    if (floor_wall_ && p_.radius[i] - p_.z[i] > 0.2 * p_.radius[i])
-      throw SimulationError(t_, step_, p_.id[i],
-                            "overlap " + std::to_string(p_.radius[i] - p_.z[i]) +
-                                " with the floor wall exceeds 10% of the diameter");
+    if (floor_wall_) {
+      const double rel = (p_.radius[i] - p_.z[i]) / (2.0 * p_.radius[i]);
+      if (!(rel <= worst)) worst = rel, wi = i, wj = -1;
+    }
   }
-  throw SimulationError(t_, step_, -1, "overlap above 10% of the smaller diameter");
+  if (wi < 0) throw SimulationError(t_, step_, -1, "overlap " + cause);
+  const std::string partner =
+      wj == -1 ? std::string("the floor wall") : fmt::format("particle {}", p_.id[wj]);
+  throw SimulationError(t_, step_, p_.id[wi],
+                        fmt::format("overlap {:.3g}% of the smaller diameter with {}: {}",
+                                    100 * worst, partner, cause));
+}
+
+Energy Engine::energy() const {
+  Energy e;
+  const int nf = p_.n_flow;
+  const double gx = gravity_.x(), gy = gravity_.y(), gz = gravity_.z();
+  const double L = box_.length, W = box_.width;
+  for (int i = 0; i < nf; ++i) {
+    const double m = p_.mass[i], inertia = 1.0 / p_.inv_inertia[i];
+    e.kinetic += 0.5 * m * (p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i]) +
+                 0.5 * inertia * (p_.wx[i] * p_.wx[i] + p_.wy[i] * p_.wy[i] + p_.wz[i] * p_.wz[i]);
+    e.potential -= m * (gx * p_.x[i] + gy * p_.y[i] + gz * p_.z[i]);
+  }
+  e.potential += unwrap_potential_;
+  auto spring = [&](int i, int j, double xx, double xy, double xz) {
+    double dx = p_.x[i] - p_.x[j], dy = p_.y[i] - p_.y[j];
+    const double dz = p_.z[i] - p_.z[j];
+    dx -= L * std::round(dx / L);
+    dy -= W * std::round(dy / W);
+    const double delta = p_.radius[i] + p_.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
+    if (delta <= 0.0) return 0.0;
+    const PairParams& pp = table_(p_.species[i], p_.species[j]);
+    return 0.5 * pp.kn * delta * delta + 0.5 * pp.kt * (xx * xx + xy * xy + xz * xz);
+  };
+  for (int i = 0; i < nf && !nl_.row.empty(); ++i) {
+    for (int k = nl_.row[i]; k < nl_.row[i + 1]; ++k)
+      e.elastic += spring(i, nl_.j[k], nl_.xi_x[k], nl_.xi_y[k], nl_.xi_z[k]);
+    for (int k = nl_.base_row[i]; k < nl_.base_row[i + 1]; ++k)
+      e.elastic += spring(i, nl_.base_j[k], nl_.bxi_x[k], nl_.bxi_y[k], nl_.bxi_z[k]);
+    const double delta = p_.radius[i] - p_.z[i];
+    if (floor_wall_ && delta > 0.0) {
+      const PairParams& pp = table_(p_.species[i], wall);
+      e.elastic += 0.5 * pp.kn * delta * delta +
+                   0.5 * pp.kt * (wxi_x_[i] * wxi_x_[i] + wxi_y_[i] * wxi_y_[i] + wxi_z_[i] * wxi_z_[i]);
+    }
+  }
+  return e;
+}
+
+// Only dissipation (dashpots, sliding) may lower the mechanical energy; velocity Verlet's error
+// is a bounded oscillation of a fraction of the contacts' energy. The reference is the lowest
+// energy seen, so a slow creep is caught as surely as an exponential blow-up.
+void Engine::check_energy() {
+  const Energy e = energy();
+  const double total = e.total();
+  if (!std::isfinite(total)) throw SimulationError(t_, step_, -1, "non-finite mechanical energy");
+  if (energy_ref_valid_) {
+    const double rise = total - energy_ref_;
+    const double allowed = energy_rise_tolerance * (e.kinetic + e.elastic) + 1e-9 * p_.n_flow;
+    if (rise > allowed)
+      throw SimulationError(
+          t_, step_, -1,
+          fmt::format("mechanical energy rose by {:.3g} (kinetic {:.3g}, elastic {:.3g}; "
+                      "m_s g d_s units) over {} steps with no source: a blow-up, not soft "
+                      "contacts (is dem.time_step too large for dem.contact_time?)",
+                      rise, e.kinetic, e.elastic, step_ - energy_ref_step_));
+    energy_ref_ = std::min(energy_ref_, total);
+  } else {
+    energy_ref_ = total;
+    energy_ref_valid_ = true;
+  }
+  energy_ref_step_ = step_;
 }
 
 void Engine::step() { advance(1); }
 
+// In chunks of at most one energy-check interval: the check needs full-step velocities, which
+// exist between regions.
 void Engine::advance(long long n) {
-  if (record_) advance_impl<true>(n); else advance_impl<false>(n);
+  if (!energy_ref_valid_) check_energy();  // the first reference
+  while (n > 0) {
+    const long long chunk =
+        std::clamp<long long>(energy_ref_step_ + energy_check_steps_ - step_, 1, n);
+    if (record_) advance_impl<true>(chunk); else advance_impl<false>(chunk);
+    n -= chunk;
+    if (step_ - energy_ref_step_ >= energy_check_steps_) check_energy();
+  }
 }
 
 // One parallel region for all n steps (a region per phase would cost a fork and join each).
@@ -315,6 +414,9 @@ void Engine::advance_impl(long long n) {
 #pragma omp parallel num_threads(threads_) if (threads_ > 1)
   {
     const int t = omp_get_thread_num();
+    // Every thread keeps the detector's state from the same shared values, so all take the
+    // same branch; thread 0 writes it back.
+    OverlapWatch watch = watch_;
     for (long long s = 0; s < n; ++s) {
       moved[t] = kick_drift(p_, xr_.data(), yr_.data(), zr_.data(), nl_.part[t], nl_.part[t + 1],
                             h, dt_);
@@ -341,12 +443,15 @@ void Engine::advance_impl(long long n) {
         t_ = static_cast<double>(step) * dt_;
       }
       double over = -HUGE_VAL;
-      for (double o : overlap) over = std::max(over, o);
-      if (over > 0.0) {
+      for (double o : overlap) over = std::max(over, o);  // NaN-safe: NaN never wins a max
+      for (double o : overlap) if (o != o) over = o;
+      const OverlapWatch::Verdict verdict = watch.observe(over);
+      if (verdict != OverlapWatch::Verdict::ok) {
         barrier.arrive_and_wait();  // step_ and t_ are set
         if (t == 0) {
+          watch_ = watch;
           try {
-            throw_overlap();
+            throw_overlap(verdict);
           } catch (...) {
             error = std::current_exception();
           }
@@ -356,6 +461,7 @@ void Engine::advance_impl(long long n) {
       ghost_phase(t);
       kick(p_, nl_.part[t], nl_.part[t + 1], h);
     }
+    if (t == 0) watch_ = watch;
   }
   recorded_ = Record;
   if (error) std::rethrow_exception(error);
@@ -374,7 +480,8 @@ void Engine::check_state(double worst_move) const {
     for (int i = 0; i < nf; ++i)
       if (p_.z[i] < 0.0)
         throw SimulationError(t_ + dt_, step_ + 1, p_.id[i],
-                              "particle below the base (z = " + std::to_string(p_.z[i]) + ")");
+                              fmt::format("centre below the floor wall, by {:.3g}% of its diameter",
+                                          -100 * p_.z[i] / (2 * p_.radius[i])));
 }
 
 namespace {
@@ -393,4 +500,9 @@ std::vector<Eigen::Vector3d> Engine::angular_velocities() const {
 }
 std::vector<Eigen::Vector3d> Engine::forces() const { return by_id(p_, p_.fx, p_.fy, p_.fz); }
 
+}  // namespace sift::dem
+
+namespace sift::dem {
+// settle.cpp recomputes the forces of the settled state.
+template void Engine::compute_forces<true>();
 }  // namespace sift::dem

@@ -125,6 +125,10 @@ void Engine::restore_state(const State& s) {
   step_ = s.step;
   rebuilds_ = s.rebuilds;
   rng_.set_state(s.rng);
+  // The failure detector starts afresh from the restored state (it never steers the trajectory).
+  watch_.clear();
+  unwrap_potential_ = 0.0;
+  energy_ref_valid_ = false;
 }
 
 }  // namespace sift::dem

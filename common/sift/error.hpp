@@ -57,16 +57,25 @@ class SolverError : public std::runtime_error {
 
 // A simulation that went wrong (non-finite state, excessive overlap, lost particle): time, step,
 // particle and what happened.
+// The engines throw it in their own (scaled) time; the job that knows the case's units rethrows
+// it with in_units(), so the message reads in seconds for an SI case.
 class SimulationError : public std::runtime_error {
  public:
-  SimulationError(double t, long long step, long long particle, std::string what_happened);
+  SimulationError(double t, long long step, long long particle, std::string what_happened,
+                  std::string time_unit = "");
   double t() const { return t_; }
   long long step() const { return step_; }
   long long particle() const { return particle_; }
+  const std::string& what_happened() const { return what_happened_; }
+  // The same error with t multiplied by time_scale and printed with unit (e.g. " s").
+  SimulationError in_units(double time_scale, const std::string& unit) const {
+    return SimulationError(t_ * time_scale, step_, particle_, what_happened_, unit);
+  }
 
  private:
   double t_;
   long long step_, particle_;
+  std::string what_happened_;
 };
 
 // A run stopped by SIGINT/SIGTERM after writing its checkpoint: not a failure of the run, so a

@@ -19,20 +19,26 @@ class Progress {
   explicit Progress(Style style, std::FILE* out = stderr, double plain_interval_s = 5.0);
   ~Progress();
 
-  // Starts a phase that runs simulated (or any) time from t_begin to t_end.
-  void begin(const std::string& phase, double t_begin, double t_end, const std::string& unit = "");
+  // Starts a phase that runs simulated time from t_begin to t_end ("t = 12/600", time_unit
+  // appended, e.g. " s" in SI cases), or a count of things when unit is given ("3/15 runs").
+  void begin(const std::string& phase, double t_begin, double t_end, const std::string& unit = "",
+             const std::string& time_unit = "");
   void update(double t);
-  // Ends the phase; on a terminal the status line is cleared and replaced by a summary.
+  // Ends the phase that reached t_end; on a terminal the status line is replaced by a summary.
   void finish();
+  // Ends a phase that did not reach t_end (a failure, a signal): "PHASE: stopped at t = T (why)".
+  // A Progress destroyed while a phase is active (an exception unwinding) does the same, so a
+  // failed run never reads "done".
+  void stop(const std::string& why);
 
  private:
-  void print(double t, bool final);
+  void print(double t, bool final, const std::string& why = "");
   using clock = std::chrono::steady_clock;
   Style style_;
   std::FILE* out_;
   double plain_interval_s_;
-  std::string phase_, unit_;
-  double t_begin_ = 0, t_end_ = 1;
+  std::string phase_, unit_, time_unit_;
+  double t_begin_ = 0, t_end_ = 1, t_last_ = 0;
   clock::time_point start_, last_print_;
   bool active_ = false;
 };

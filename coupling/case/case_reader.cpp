@@ -12,6 +12,7 @@
 #include <toml++/toml.h>
 
 #include "sift/coupling/case/case_schema.hpp"
+#include "sift/dem/scene/chute_scene.hpp"
 #include "sift/coupling/case/profile_file.hpp"
 #include "sift/error.hpp"
 
@@ -79,7 +80,6 @@ void collect(const toml::table& table, const std::string& prefix, const std::str
   }
 }
 
-// `--set key=value`: the value is TOML; a bare word that is not valid TOML is taken as a string.
 // Inputs larger than any case, sweep or interop file (a few kB), refused before parsing.
 constexpr std::size_t max_toml_bytes = std::size_t{1} << 20;
 constexpr int max_key_parts = 16;    // the case keys have 4 at most
@@ -153,6 +153,7 @@ void check_toml_shape(std::string_view text, const std::string& name) {
   }
 }
 
+// `--set key=value`: the value is TOML; a bare word that is not valid TOML is taken as a string.
 struct Override {
   std::string key;
   std::shared_ptr<toml::table> holder;
@@ -166,7 +167,6 @@ Override parse_override(const std::string& arg) {
   Override o;
   o.key = arg.substr(0, eq);
   const std::string value = arg.substr(eq + 1);
-  try {
   // One line, read whole: after a newline TOML would read more keys, and they were dropped.
   for (const char ch : arg)
     if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f)
@@ -175,15 +175,16 @@ Override parse_override(const std::string& arg) {
                                     quote_for_message(std::string(1, ch))),
                         "--set dotted.key=value on one line, without control characters");
   check_toml_shape("v = " + value, "--set");
+  try {
     o.holder = std::make_shared<toml::table>(toml::parse("v = " + value));
   } catch (const toml::parse_error&) {
     o.holder = std::make_shared<toml::table>();
     o.holder->insert("v", value);
   }
   o.node = o.holder->get("v");
-  if (!o.node) throw ConfigError("--set", 0, o.key, value, "cannot read the value", "a TOML value");
   if (o.holder->size() != 1)
     throw ConfigError("--set", 0, o.key, value, "more than one value", "--set dotted.key=value");
+  if (!o.node) throw ConfigError("--set", 0, o.key, value, "cannot read the value", "a TOML value");
   return o;
 }
 
@@ -225,14 +226,29 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where) {
                "<= contact_time/10, or set dem.allow_large_time_step = true");
   if (d.time_step > d.contact_time && d.allow_large_time_step)
     check.fail("dem.time_step", "larger than the contact time itself", "< contact_time");
-  for (const char* k : {"dem.length", "dem.width"}) {
-    const double v = std::string(k) == "dem.length" ? d.length : d.width;
-    // Each pair must interact through one periodic image only.
-    const double min_side = 2 * (d.size_ratio + d.skin);
-    if (v < min_side)
-      check.fail(k, "box too small for the periodic neighbour search",
-                 fmt::format(">= 2 (d_l + skin) = {}", c.units.to_user(min_side, Dim::length)));
+  // The scene's and the engine's own preconditions, so that what check accepts, run can start.
+  for (const auto& bad : dem::check_chute_scene(d)) {
+    std::string allowed = bad.allowed;
+    if (allowed == "> 2 (d_l + 2 skin)")
+      allowed += fmt::format(" = {}", c.units.to_user(2 * (d.size_ratio + 2 * d.skin), Dim::length));
+    check.fail("dem." + std::string(bad.field), bad.problem, allowed);
   }
+  // Work and memory the case implies, against [limits].
+  const double n_particles = static_cast<double>(d.n_small) + d.n_large +
+                             static_cast<double>(dem::base_particle_target(d));
+  if (n_particles > c.limits.max_particles)
+    check.fail(c.is_given("dem.width") && !c.is_given("dem.length") ? "dem.width" : "dem.length",
+               fmt::format("the scene needs about {:.3g} particles (flowing + base), more than "
+                           "limits.max_particles = {:.3g}",
+                           n_particles, c.limits.max_particles),
+               "a smaller box or fewer particles, or raise limits.max_particles");
+  const double steps = std::ceil(d.t_end / d.time_step);
+  if (!(n_particles * steps <= c.limits.max_particle_steps))
+    check.fail(c.is_given("dem.time_step") ? "dem.time_step" : "dem.t_end",
+               fmt::format("{:.3g} particles x {:.3g} steps = {:.3g} particle-steps, more than "
+                           "limits.max_particle_steps = {:.3g}",
+                           n_particles, steps, n_particles * steps, c.limits.max_particle_steps),
+               "a larger time step or a shorter run, or raise limits.max_particle_steps");
 
   // Coarse-graining windows follow t_end unless given.
   auto& cg = c.cg;
@@ -250,10 +266,33 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where) {
     check.fail("cg.windows.stop", "the last window ends after dem.t_end",
                "stop + length <= dem.t_end");
   if (cg.dz > cg.width) check.fail("cg.dz", "coarser than the kernel width", "<= cg.width");
+  {
+    // The profiles span the packing's height (loose fill at its largest) plus the base and two
+    // kernel cutoffs; every window keeps every field on every node.
+    const double v_flow = (d.n_small + d.n_large * std::pow(d.size_ratio, 3)) * M_PI / 6.0;
+    const double height = v_flow / (d.fill_fraction * d.length * d.width) + d.base_layers +
+                          d.size_ratio + 6 * cg.width;
+    const double nodes = height / cg.dz;
+    const double windows = (cg.windows.stop - cg.windows.start) / cg.windows.length + 2;
+    if (!(nodes * windows <= c.limits.max_profile_values))
+      check.fail(nodes > windows ? "cg.dz" : "cg.windows.length",
+                 fmt::format("about {:.3g} profile nodes x {:.3g} windows = {:.3g} values per "
+                             "field, more than limits.max_profile_values = {:.3g}",
+                             nodes, windows, nodes * windows, c.limits.max_profile_values),
+                 "a coarser cg.dz or longer windows, or raise limits.max_profile_values");
+  }
   if (cg.sample_interval < d.time_step * (1 - eps))
     check.fail("cg.sample_interval", "shorter than the time step", ">= dem.time_step");
   if (cg.sample_interval > cg.windows.length * (1 + eps))
     check.fail("cg.sample_interval", "longer than a transient window", "<= cg.windows.length");
+  // A steady window shorter than the sample interval gets one sample at most, often none, and
+  // /fit/steady would silently be missing.
+  if (cg.steady_t1 > cg.steady_t0 &&
+      cg.steady_t1 - cg.steady_t0 < cg.sample_interval * (1 - eps))
+    check.fail("cg.steady_window",
+               fmt::format("shorter than cg.sample_interval = {}: no sample would fall in it",
+                           c.units.to_user(cg.sample_interval, Dim::time)),
+               "t1 - t0 >= cg.sample_interval");
 
   auto& o = c.output;
   if (o.frames_interval > 0 && o.frames_interval < d.time_step * (1 - eps))
@@ -285,14 +324,6 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where) {
     p.D_profile = read_profile_file(c, "pde.diffusivity_file", c.pde_D_file,
                                     src_of("pde.diffusivity_file"), {Dim::diffusivity, 0.0, 1e300});
   for (const auto* prof : {&p.initial.profile, &p.q_profile, &p.D_profile}) {
-  // A steady window shorter than the sample interval gets one sample at most, often none, and
-  // /fit/steady would silently be missing.
-  if (cg.steady_t1 > cg.steady_t0 &&
-      cg.steady_t1 - cg.steady_t0 < cg.sample_interval * (1 - eps))
-    check.fail("cg.steady_window",
-               fmt::format("shorter than cg.sample_interval = {}: no sample would fall in it",
-                           c.units.to_user(cg.sample_interval, Dim::time)),
-               "t1 - t0 >= cg.sample_interval");
     if (prof->empty()) continue;
     if (prof->z.front() > eps * p.h || prof->z.back() < p.h * (1 - eps))
       check.fail(prof == &p.initial.profile ? "pde.initial.file"
@@ -347,6 +378,7 @@ Case read(const toml::table& root, const std::string& name, const std::vector<st
 }  // namespace
 
 toml::table parse_toml(const std::string& text, const std::string& name) {
+  check_toml_shape(text, name);
   try {
     return toml::parse(text, name);
   } catch (const toml::parse_error& e) {
@@ -390,7 +422,6 @@ std::string format_case(const Case& c) {
   for (const auto& spec : case_schema()) {
     if (spec.key.rfind("dem.units.", 0) == 0 && !c.units.si) continue;
     const std::string t = table_of(spec.key);
-  check_toml_shape(text, name);
     if (t != table) {
       out += fmt::format("{}[{}]\n", out.empty() ? "" : "\n", t);
       table = t;

@@ -256,7 +256,8 @@ KeySpec time_step_key() {
       double n = 0;
       char* end = nullptr;
       if (r.rfind("tc/", 0) == 0) n = std::strtod(r.c_str() + 3, &end);
-      if (!end || *end != '\0' || !(n > 0)) fail(key, src, node, "not a rule of the form tc/N", allowed);
+      if (!end || end == r.c_str() + 3 || *end != '\0' || !(n > 0) || !std::isfinite(n))
+        fail(key, src, node, "not a rule of the form tc/N with a finite N > 0", allowed);
       c.time_step_rule = r;
       return;
     }
@@ -360,8 +361,17 @@ std::vector<KeySpec> build_schema() {
   k.push_back(integer<int>("dem.base_layers", [](Case& c) -> int& { return c.dem.base_layers; }, 1, 10,
                       "layers of fixed base particles (1: monolayer on z = 0)"));
   k.push_back(number("dem.fill_fraction", Dim::none,
-                     [](Case& c) -> double& { return c.dem.fill_fraction; }, open_closed(0, 0.5),
-                     "solid fraction of the initial loose random packing"));
+                     [](Case& c) -> double& { return c.dem.fill_fraction; }, open_closed(0, 0.35),
+                     "solid fraction of the initial loose random packing (random sequential "
+                     "addition jams near 0.38)"));
+  k.push_back(number("dem.settle_speed", Dim::velocity,
+                     [](Case& c) -> double& { return c.dem.settle_speed; }, non_negative(),
+                     "settling before t = 0: the loose packing settles under the normal component "
+                     "of gravity with every speed capped at this, until at rest (0: none, the flow "
+                     "starts from the loose packing falling)"));
+  k.push_back(number("dem.settle_max_time", Dim::time,
+                     [](Case& c) -> double& { return c.dem.settle_max_time; }, positive(),
+                     "longest settling phase (not counted in t)"));
   k.push_back(boolean("dem.allow_large_time_step",
                       [](Case& c) -> bool& { return c.dem.allow_large_time_step; },
                       "permit time_step > contact_time/10"));
@@ -472,6 +482,16 @@ std::vector<KeySpec> build_schema() {
                      [](Case& c) -> double& { return c.output.checkpoint_interval; }, positive(),
                      "wall-clock seconds between checkpoints"));
   k.back().unit = "s (wall clock)";
+
+  k.push_back(number("limits.max_particles", Dim::none,
+                     [](Case& c) -> double& { return c.limits.max_particles; }, positive(),
+                     "refuse a scene of more particles (flowing + estimated base)"));
+  k.push_back(number("limits.max_particle_steps", Dim::none,
+                     [](Case& c) -> double& { return c.limits.max_particle_steps; }, positive(),
+                     "refuse a run of more particle-steps (particles x t_end / time_step)"));
+  k.push_back(number("limits.max_profile_values", Dim::none,
+                     [](Case& c) -> double& { return c.limits.max_profile_values; }, positive(),
+                     "refuse more coarse-graining windows x profile nodes"));
 
   k.push_back(number("verify.l1_max", Dim::none, [](Case& c) -> double& { return c.verify.l1_max; },
                      positive(), "largest window-mean L1 distance of DEM and PDE phi_l profiles"));

@@ -18,6 +18,7 @@
 #include "sift/coupling/pde_output.hpp"
 #include "sift/coupling/pipeline/analysis.hpp"
 #include "sift/coupling/pipeline/engine_frame.hpp"
+#include "sift/coupling/pipeline/overlap_record.hpp"
 #include "sift/coupling/pipeline/run_output.hpp"
 #include "sift/error.hpp"
 #include "sift/progress.hpp"
@@ -50,6 +51,7 @@ class SignalGuard {
 
 struct LoopState {
   long next_frame = 0;
+  OverlapRecord overlap;  // largest overlap per interval, for /dem and the summary
 };
 
 void save(const std::string& path, const Case& c, const dem::Engine& engine,
@@ -57,7 +59,34 @@ void save(const std::string& path, const Case& c, const dem::Engine& engine,
   write_checkpoint(path, engine.save_state(), format_case(c), [&](const h5::Group& root) {
     acc.save(root.require_group("cg_accumulator"));
     root.set_attr("next_frame", static_cast<std::int64_t>(loop.next_frame));
+    root.write("peak_overlap", loop.overlap.peak);
   });
+}
+
+// The time unit of messages: seconds in an SI case.
+std::string time_unit(const Case& c) { return c.units.si ? " s" : ""; }
+
+SimulationError in_case_units(const SimulationError& e, const Case& c, const std::string& prefix = "") {
+  return SimulationError(c.units.to_user(e.t(), Dim::time), e.step(), e.particle(),
+                         prefix + e.what_happened(), time_unit(c));
+}
+
+// Settles the loose packing before t = 0 (Engine::settle), with a progress line.
+dem::SettleResult settle(dem::Engine& engine, const Case& c, bool quiet) {
+  Progress progress(Progress::detect_style(quiet));
+  progress.begin("settle", 0.0, c.units.to_user(c.dem.settle_max_time, Dim::time), "",
+                 time_unit(c));
+  dem::SettleOptions so;
+  so.max_speed = c.dem.settle_speed;
+  so.max_time = c.dem.settle_max_time;
+  try {
+    const dem::SettleResult r = engine.settle(so);
+    progress.update(c.units.to_user(r.time, Dim::time));
+    progress.stop(r.converged ? "at rest" : "not at rest (dem.settle_max_time reached)");
+    return r;
+  } catch (const SimulationError& e) {
+    throw in_case_units(e, c, "while settling before t = 0: ");
+  }
 }
 
 }  // namespace
@@ -105,6 +134,7 @@ int run_case_job(const Case& c, const JobOptions& o) {
     const dem::State s = read_checkpoint(ckpt, &stored_case, [&](const h5::Group& g) {
       acc.restore(g.open_group("cg_accumulator"));
       loop.next_frame = g.attr_int64("next_frame");
+      if (g.exists("peak_overlap")) loop.overlap.peak = g.read_double("peak_overlap");
     });
     if (const std::string now = format_case(c); stored_case != now) {
       const std::string changes = case_changes(stored_case, now);
@@ -118,30 +148,59 @@ int run_case_job(const Case& c, const JobOptions& o) {
     engine.restore_state(s);
   } else {
     out.write_header(c);
+    if (c.dem.settle_speed > 0) loop.overlap.settle = settle(engine, c, o.quiet);
   }
   write_dem_attributes(root, c, engine);
+  if (loop.overlap.settle) write_settle_attributes(root, c, *loop.overlap.settle);
   out.flush();
 
   Progress progress(Progress::detect_style(o.quiet));
   const double t_end = c.dem.t_end;
   const double dt = engine.dt();
-  progress.begin("dem", c.units.to_user(engine.time(), Dim::time), c.units.to_user(t_end, Dim::time));
+  loop.overlap.interval = c.cg.windows.length;
+  loop.overlap.peak.resize(
+      static_cast<std::size_t>(std::max(1.0, std::ceil(t_end / loop.overlap.interval - 1e-9))), 0.0);
+  progress.begin("dem", c.units.to_user(engine.time(), Dim::time), c.units.to_user(t_end, Dim::time),
+                 "", time_unit(c));
   using clock = std::chrono::steady_clock;
   auto last_checkpoint = clock::now();
-  {
+  // The host loop wakes at the steps that need it: a CG sample, a frame, the last step of an
+  // overlap interval, every tick-th step (progress, checkpoints, signals) and the end; the
+  // steps between run in one engine call, so 2 threads share one OpenMP region across them.
+  constexpr long long tick = 256;
+  const auto t_of = [dt](long long step) { return static_cast<double>(step) * dt; };
+  const auto frame_due = [&](double t) {
+    return c.output.frames_interval > 0 &&
+           t >= loop.next_frame * c.output.frames_interval - 0.5 * dt;
+  };
+  const auto needs_host = [&](long long step) {
+    const double t = t_of(step);
+    return step % tick == 0 || t >= t_end - 0.5 * dt || acc.wants(t) || frame_due(t) ||
+           loop.overlap.bin(t) != loop.overlap.bin(t_of(step + 1));
+  };
+  try {
     SignalGuard signals;
     Frame sample;  // reused: a warm Frame allocates nothing
     while (engine.time() < t_end - 0.5 * dt) {
+      long long n = 1;
+      while (!needs_host(engine.step_count() + n)) ++n;
+      if (n > 1) {
+        engine.set_record_contacts(false);
+        engine.advance(n - 1);
+      }
       // Contacts are recorded only for the steps that list them (a CG sample, a stored frame
       // with contacts): on every step they cost about 3% of the DEM (bench/cg_overhead). t_next
       // is the engine's own time after the step, bit for bit.
-      const double t_next = static_cast<double>(engine.step_count() + 1) * dt;
-      engine.set_record_contacts(
-          acc.wants(t_next) ||
-          (c.output.contacts && c.output.frames_interval > 0 &&
-           t_next >= loop.next_frame * c.output.frames_interval - 0.5 * dt));
+      const double t_next = t_of(engine.step_count() + 1);
+      engine.set_record_contacts(acc.wants(t_next) || (c.output.contacts && frame_due(t_next)));
       engine.step();
       const double t = engine.time();
+      if (loop.overlap.bin(t) != loop.overlap.bin(t_of(engine.step_count() + 1)) ||
+          t >= t_end - 0.5 * dt) {
+        double& peak = loop.overlap.peak[loop.overlap.bin(t)];
+        peak = std::max(peak, engine.peak_overlap());
+        engine.reset_peak_overlap();
+      }
       if (acc.wants(t)) {
         engine_frame(engine, sample);
         acc.add(sample);
@@ -153,23 +212,30 @@ int run_case_job(const Case& c, const JobOptions& o) {
                     c.units.length(), c.units.time(), c.units.mass());
         ++loop.next_frame;
       }
-      if (engine.step_count() % 64 == 0) {
+      if (engine.step_count() % tick == 0) {
         progress.update(c.units.to_user(t, Dim::time));
         const double since =
             std::chrono::duration<double>(clock::now() - last_checkpoint).count();
         if (signals.signal() || since >= c.output.checkpoint_interval) {
+          out.flush();  // first: a checkpoint must never be ahead of the .partial
           save(ckpt, c, engine, acc, loop);
-          out.flush();
           last_checkpoint = clock::now();
           if (signals.signal()) {
-            progress.finish();
-            throw Interrupted(t, engine.step_count(), -1,
-                                  fmt::format("interrupted by signal {}; checkpoint {} written, "
-                                              "continue with --resume", signals.signal(), ckpt));
+            progress.stop("interrupted");
+            throw Interrupted(c.units.to_user(t, Dim::time), engine.step_count(), -1,
+                              fmt::format("interrupted by signal {}; checkpoint {} written, "
+                                          "continue with --resume",
+                                          signals.signal(), ckpt),
+                              time_unit(c));
           }
         }
       }
     }
+  } catch (const Interrupted&) {
+    throw;
+  } catch (const SimulationError& e) {
+    progress.stop("failed");
+    throw in_case_units(e, c);
   }
   save(ckpt, c, engine, acc, loop);
   progress.finish();
@@ -184,6 +250,7 @@ int run_case_job(const Case& c, const JobOptions& o) {
     write_pde_group(root, a.comparison->pde_params, c.units, a.comparison->pde_solution, std::nullopt);
   }
   write_compare_group(root, c, a);
+  write_overlap_record(root, c, loop.overlap, windows);
   out.commit();
   if (c.output.frames_interval > 0) {
     std::string xdmf = o.output;
@@ -192,10 +259,11 @@ int run_case_job(const Case& c, const JobOptions& o) {
   }
 
   const std::string report = o.report_dir.empty() ? report_dir_for(o.output) : o.report_dir;
-  const std::string summary = summary_markdown(c, a, engine, o.output);
+  const std::string summary =
+      summary_markdown(c, a, engine, o.output) + overlap_summary(c, loop.overlap, windows);
   write_report(report, summary, o.output, o.quiet, o.plots);
   fmt::print(o.out, "{}", summary);
-  const bool pass = a.comparison && a.comparison->pass && a.state == FlowState::steady;
+  const bool pass = a.state == FlowState::steady && (a.one_species || (a.comparison && a.comparison->pass));
   return pass ? 0 : 1;
 }
 

@@ -2,7 +2,11 @@
 
 #include <fmt/core.h>
 #include <gsl/gsl_blas.h>
+#include <gsl/gsl_errno.h>
 #include <gsl/gsl_multifit_nlinear.h>
+
+#include <limits>
+#include <memory>
 
 #include <algorithm>
 #include <array>
@@ -128,6 +132,27 @@ int pde_residual(const gsl_vector* x, void* data, gsl_vector* f) {
   return GSL_SUCCESS;
 }
 
+// GSL's default error handler aborts the process (a one-species run's zero Jacobian made
+// gsl_multifit_nlinear_covar abort with "rank must have 0 < rank <= N"): while a fit runs, errors
+// come back as status codes, which the fit checks.
+class GslErrorsAsStatus {
+ public:
+  GslErrorsAsStatus() : old_(gsl_set_error_handler_off()) {}
+  ~GslErrorsAsStatus() { gsl_set_error_handler(old_); }
+  GslErrorsAsStatus(const GslErrorsAsStatus&) = delete;
+  GslErrorsAsStatus& operator=(const GslErrorsAsStatus&) = delete;
+
+ private:
+  gsl_error_handler_t* old_;
+};
+
+struct GslWorkspaceFree {
+  void operator()(gsl_multifit_nlinear_workspace* w) const { gsl_multifit_nlinear_free(w); }
+};
+struct GslMatrixFree {
+  void operator()(gsl_matrix* m) const { gsl_matrix_free(m); }
+};
+
 // Nonlinear least squares of the PDE (q, D) against the DEM history, in log parameters so both
 // stay positive. Starts from q0 and Pe = 10.
 void fit_pde(const Case& c, double h, const std::vector<double>& phi0,
@@ -143,29 +168,35 @@ void fit_pde(const Case& c, double h, const std::vector<double>& phi0,
   fdf.p = p;
   fdf.params = &data;
   gsl_multifit_nlinear_parameters params = gsl_multifit_nlinear_default_parameters();
-  gsl_multifit_nlinear_workspace* w =
-      gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &params, n, p);
+  const GslErrorsAsStatus errors_as_status;
+  const std::unique_ptr<gsl_multifit_nlinear_workspace, GslWorkspaceFree> w(
+      gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &params, n, p));
+  if (!w) return;
   double x0[2] = {std::log(q0), std::log(q0 * h / 10.0)};
   gsl_vector_view xv = gsl_vector_view_array(x0, p);
   int info = 0;
-  int status = gsl_multifit_nlinear_init(&xv.vector, &fdf, w);
+  int status = gsl_multifit_nlinear_init(&xv.vector, &fdf, w.get());
   if (status == GSL_SUCCESS)
-    status = gsl_multifit_nlinear_driver(40, 1e-6, 1e-8, 1e-8, nullptr, nullptr, &info, w);
+    status = gsl_multifit_nlinear_driver(40, 1e-6, 1e-8, 1e-8, nullptr, nullptr, &info, w.get());
   if (status == GSL_SUCCESS || status == GSL_EMAXITER) {
-    const gsl_vector* x = gsl_multifit_nlinear_position(w);
+    const gsl_vector* x = gsl_multifit_nlinear_position(w.get());
     out.q_pde = std::exp(gsl_vector_get(x, 0));
     out.D_pde = std::exp(gsl_vector_get(x, 1));
-    gsl_matrix* covar = gsl_matrix_alloc(p, p);
-    gsl_multifit_nlinear_covar(gsl_multifit_nlinear_jac(w), 0.0, covar);
+    const std::unique_ptr<gsl_matrix, GslMatrixFree> covar(gsl_matrix_alloc(p, p));
     double chisq = 0;
-    gsl_blas_ddot(gsl_multifit_nlinear_residual(w), gsl_multifit_nlinear_residual(w), &chisq);
+    gsl_blas_ddot(gsl_multifit_nlinear_residual(w.get()), gsl_multifit_nlinear_residual(w.get()),
+                  &chisq);
     const double s2 = chisq / static_cast<double>(n - p);
-    out.q_pde_se = out.q_pde * std::sqrt(s2 * gsl_matrix_get(covar, 0, 0));
-    out.D_pde_se = out.D_pde * std::sqrt(s2 * gsl_matrix_get(covar, 1, 1));
-    gsl_matrix_free(covar);
+    // A rank-deficient Jacobian (the history does not depend on q or D) has no covariance.
+    if (gsl_multifit_nlinear_covar(gsl_multifit_nlinear_jac(w.get()), 0.0, covar.get()) ==
+        GSL_SUCCESS) {
+      out.q_pde_se = out.q_pde * std::sqrt(s2 * gsl_matrix_get(covar.get(), 0, 0));
+      out.D_pde_se = out.D_pde * std::sqrt(s2 * gsl_matrix_get(covar.get(), 1, 1));
+    } else {
+      out.q_pde_se = out.D_pde_se = std::numeric_limits<double>::quiet_NaN();
+    }
     out.pde_fit_converged = status == GSL_SUCCESS;
   }
-  gsl_multifit_nlinear_free(w);
 }
 
 }  // namespace
@@ -254,6 +285,10 @@ Analysis analyse(const Case& c, const std::vector<cg::CgWindowResult>& windows, 
   const std::size_t e = static_cast<std::size_t>(a.equilibrated);
   auto mid = [&](std::size_t k) { return 0.5 * (a.transient[k].t0 + a.transient[k].t1); };
   a.t_e = mid(e);
+  if (c.dem.n_small == 0 || c.dem.n_large == 0) {
+    a.one_species = true;
+    return a;
+  }
 
   // DEM profiles on the flow's own depth, from t_e on.
   Comparison cmp;

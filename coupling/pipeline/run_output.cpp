@@ -120,6 +120,11 @@ void write_compare_group(const h5::Group& root, const Case& c, const Analysis& a
   g.set_attr("tolerances", fmt::format("l1_max = {}, com_max = {}, rise_max = {}, require_rise = {}",
                                        c.verify.l1_max, c.verify.com_max, c.verify.rise_max,
                                        c.verify.require_rise));
+  if (a.one_species && a.state == FlowState::steady) {
+    g.set_attr("verdict", "not applicable");
+    g.set_attr("reason", "one species: segregation needs small and large particles");
+    return;
+  }
   if (!a.comparison) {
     g.set_attr("verdict", "fail");
     g.set_attr("reason", fmt::format("flow {}: {}", flow_state_name(a.state), a.state_reason));
@@ -206,6 +211,9 @@ std::string summary_markdown(const Case& c, const Analysis& a, const dem::Engine
     s += fmt::format("| time to 90% segregation, DEM / PDE | {:.4g} / {:.4g}{} |\n",
                      u.to_user(m.t90_dem, Dim::time), u.to_user(m.t90_pde, Dim::time), tu);
     s += fmt::format("\nVerdict: **{}** — {}\n", m.pass ? "pass" : "fail", m.verdict_reason);
+  } else if (a.one_species && a.state == FlowState::steady) {
+    s += "\nVerdict: **not applicable** — one species (a control run): segregation, q and the "
+         "PDE comparison need small and large particles.\n";
   } else {
     s += fmt::format("\nVerdict: **fail** — no comparison: the flow is {}.\n", flow_state_name(a.state));
   }

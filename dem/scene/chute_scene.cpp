@@ -65,14 +65,43 @@ class PlacementGrid {
 
 }  // namespace
 
+long long base_particle_target(const DemParams& p) {
+  const double area = p.length * p.width;
+  const double slab = p.base_layers - 1.0;
+  const double n = p.base_layers == 1
+                       ? p.base_coverage * rsa_jamming_area_fraction * area / (M_PI / 4.0)
+                       : p.base_coverage * rsa_jamming_volume_fraction * area * (slab + 1.0) /
+                             (M_PI / 6.0);
+  return n < 9e18 ? std::llround(n) : static_cast<long long>(9e18);
+}
+
+std::vector<ScenePrecondition> check_chute_scene(const DemParams& p) {
+  std::vector<ScenePrecondition> out;
+  auto add = [&](const char* f, std::string problem, std::string allowed) {
+    out.push_back({f, std::move(problem), std::move(allowed)});
+  };
+  if (p.n_small < 0 || p.n_large < 0) add("n_small", "a negative particle count", ">= 0");
+  if (p.n_small + static_cast<long long>(p.n_large) < 1) add("n_small", "no flowing particles", ">= 1 in all");
+  if (!(p.size_ratio >= 1.0)) add("size_ratio", "below 1", ">= 1");
+  if (!(p.base_coverage > 0.0 && p.base_coverage <= 1.0)) add("base_coverage", "out of range", "(0, 1]");
+  if (p.base_layers < 1) add("base_layers", "below 1", ">= 1");
+  if (!(p.fill_fraction > 0.0 && p.fill_fraction <= max_fill_fraction))
+    add("fill_fraction", "random sequential addition cannot reach it",
+        "(0, 0.35]");
+  // The conditional minimum image of the pair loops needs every listed pair, up to the next
+  // build, closer than half the box (Engine).
+  const double min_side = 2.0 * (p.size_ratio + 2.0 * p.skin);
+  if (!(p.length > min_side)) add("length", "box too short for the periodic neighbour search",
+                                  "> 2 (d_l + 2 skin)");
+  if (!(p.width > min_side)) add("width", "box too narrow for the periodic neighbour search",
+                                 "> 2 (d_l + 2 skin)");
+  return out;
+}
+
 Scene make_chute_scene(const DemParams& p, Rng& rng) {
-  if (p.n_small < 0 || p.n_large < 0) throw std::invalid_argument("particle counts must be >= 0");
-  if (!(p.size_ratio >= 1.0)) throw std::invalid_argument("size_ratio must be >= 1");
-  if (!(p.base_coverage > 0.0 && p.base_coverage <= 1.0))
-    throw std::invalid_argument("base_coverage must be in (0, 1]");
-  if (p.base_layers < 1) throw std::invalid_argument("base_layers must be >= 1");
-  if (!(p.fill_fraction > 0.0 && p.fill_fraction <= 0.35))
-    throw std::invalid_argument("fill_fraction must be in (0, 0.35] (random sequential addition)");
+  for (const auto& bad : check_chute_scene(p))
+    throw std::invalid_argument(std::string(bad.field) + ": " + bad.problem + " (allowed: " +
+                                bad.allowed + ")");
 
   Scene s;
   s.length = p.length;
@@ -90,10 +119,7 @@ Scene make_chute_scene(const DemParams& p, Rng& rng) {
   {
     PlacementGrid grid(p.length, p.width, -0.5, 1.0);
     const double slab = p.base_layers - 1.0;
-    const long long target =
-        p.base_layers == 1
-            ? std::llround(p.base_coverage * rsa_jamming_area_fraction * area / (M_PI / 4.0))
-            : std::llround(p.base_coverage * 0.38 * area * (slab + 1.0) / (M_PI / 6.0));
+    const long long target = base_particle_target(p);
     const long long max_attempts = 2000 * std::max<long long>(target, 1);
     for (long long attempt = 0; attempt < max_attempts && static_cast<long long>(base.size()) < target;
          ++attempt) {

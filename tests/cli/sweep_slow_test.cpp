@@ -146,20 +146,20 @@ TEST_CASE("a run that blows up is recorded with its error and the others complet
   const fs::path dir = scratch_dir("sweep_fail");
   const fs::path out = dir / "out";
   // dt = t_c is far beyond the explicit integrator's stability limit (dt < t_c / pi... ): the
-  // overlap check stops that run; the schema accepts it because large steps are allowed here.
+  // failure detector stops that run; the schema accepts it because large steps are allowed here.
   const std::string sweep = write_sweep(dir, 12, "\"dem.time_step\" = [\"tc/50\", \"tc/1\"]\n",
                                         "\"dem.allow_large_time_step\" = true\n");
   const auto r = run_sift("sweep " + sweep + " -q -o " + out.string());
   INFO(r.output);
   CHECK(r.status == 3);
   CHECK(r.output.find("1 failed") != std::string::npos);
-  CHECK(r.output.find("overlap") != std::string::npos);  // why, in the table's failure list
+  CHECK(r.output.find("blow-up") != std::string::npos);  // why, in the table's failure list
   sift::h5::File f((out / "summary.h5").string(), sift::h5::File::Mode::read_only);
   CHECK(f.root().attr_int64("failed") == 1);
   CHECK(f.root().read_int64("table/ok") == std::vector<std::int64_t>{1, 0});
   const auto bad = f.root().open_group("runs/001-time_step-tc_1");
   CHECK(bad.attr_string("status") == "failed");
-  CHECK(bad.attr_string("message").find("overlap") != std::string::npos);
+  CHECK(bad.attr_string("message").find("blow-up") != std::string::npos);
   CHECK(fs::exists(out / "000-time_step-tc_50.h5"));
   fs::remove_all(dir);
 }

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 
 #include "sift/progress.hpp"
@@ -36,4 +37,35 @@ TEST_CASE("progress: counted phases print n/N with their unit, time phases t = "
   CHECK(text.find("sweep: done, 15 runs in") != std::string::npos);
   CHECK(text.find("dem: t = 150/600 (25.0%)") != std::string::npos);
   CHECK(text.find("ETA") != std::string::npos);
+}
+
+// A phase that ends early (an exception unwinding, a signal) must not read "done" (issue: a run
+// stopped at t = 37 printed "dem: done, t = 60").
+TEST_CASE("progress: a phase that fails or is stopped says so, in the case's time unit", "[progress]") {
+  std::FILE* f = std::tmpfile();
+  REQUIRE(f);
+  try {
+    sift::Progress p(sift::Progress::Style::plain, f, 1e9);
+    p.begin("dem", 0, 100, "", " s");
+    p.update(37);
+    throw std::runtime_error("blow-up");
+  } catch (const std::runtime_error&) {
+  }
+  {
+    sift::Progress p(sift::Progress::Style::plain, f, 1e9);
+    p.begin("dem", 0, 60, "", " s");
+    p.update(12.5);
+    p.stop("interrupted");
+    p.begin("settle", 0, 2, "", " s");
+    p.finish();
+  }
+  std::rewind(f);
+  std::string text(4096, '\0');
+  text.resize(std::fread(text.data(), 1, text.size(), f));
+  std::fclose(f);
+  INFO(text);
+  CHECK(text.find("dem: failed at t = 37 s of 100 s") != std::string::npos);
+  CHECK(text.find("dem: interrupted at t = 12.5 s of 60 s") != std::string::npos);
+  CHECK(text.find("settle: done, t = 2 s in") != std::string::npos);
+  CHECK(text.find("dem: done") == std::string::npos);
 }

@@ -28,6 +28,11 @@ struct DemParams {
   int base_layers = 1;          // 1: monolayer on z = 0; more: a thicker disordered base
   double fill_fraction = 0.3;   // solid fraction of the initial loose random packing
   bool allow_large_time_step = false;
+  // The settling phase before t = 0 (Engine::settle), run by `sift run` on a fresh start when
+  // settle_speed > 0: speeds capped at settle_speed, for at most settle_max_time. Off by default:
+  // the flow then starts, as in the seed paper, from the loose packing falling onto the base.
+  double settle_speed = 0.0;
+  double settle_max_time = 200.0;
 };
 
 }  // namespace sift::dem

@@ -7,11 +7,15 @@
 // Internally the flowing particles are re-sorted by cell at each neighbour-list rebuild; every
 // accessor below speaks ids. Results are bitwise deterministic for a given thread count.
 //
-// Failures throw sift::SimulationError{t, step, particle id, what}: a non-finite state, an overlap
-// above 10% of the smaller diameter, a flowing particle below the floor.
+// Failures throw sift::SimulationError{t, step, particle id, what} (t in the engine's scaled time)
+// when the physics is broken, not when contacts are merely soft (see "Failure detector" below):
+// a non-finite state, an overlap beyond overlap_limit, an overlap that keeps growing step after
+// step for longer than a contact lasts, mechanical energy that rises without a source, or a
+// flowing particle below the floor.
 #include "sift/dem/contact/linear_spring_dashpot.hpp"
 #include "sift/dem/contact/pair_params.hpp"
 #include "sift/dem/dem_params.hpp"
+#include "sift/dem/failure/overlap_watch.hpp"
 #include "sift/dem/neighbor/neighbor_list.hpp"
 #include "sift/dem/particles.hpp"
 #include "sift/dem/rng.hpp"
@@ -21,14 +25,54 @@
 
 #include <Eigen/Core>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace sift::dem {
+
+// The settling phase before t = 0 (Engine::settle): how a loose packing is brought to rest.
+struct SettleOptions {
+  double max_speed = 1.0;   // speeds capped at this (sqrt(g d_s)) while settling
+  double rest_speed = 0.05; // at rest: the rms speed of the flowing particles below this ...
+  double rest_time = 1.0;   // ... for this long (sqrt(d_s/g)) without a break
+  double max_time = 200.0;  // give up settling after this long (converged = false)
+};
+
+struct SettleResult {
+  double time = 0.0;        // settling time spent before t = 0
+  long long steps = 0;
+  double final_rms_speed = 0.0;
+  double peak_overlap = 0.0;  // largest overlap while settling, of the smaller diameter
+  bool converged = false;
+};
+
+// Mechanical energy in scaled units (small-particle mass, d_s, sqrt(d_s/g)): kinetic
+// (translation + rotation), gravitational potential -sum m g.r with r unwrapped across the
+// periodic sides, and the energy stored in the normal and tangential springs.
+struct Energy {
+  double kinetic = 0.0, potential = 0.0, elastic = 0.0;
+  double total() const { return kinetic + potential + elastic; }
+};
 
 class Engine {
  public:
   using Law = LinearSpringDashpot;
   static constexpr int floor_wall_id = -1;
+
+  // Failure detector. Soft contacts overlap: the paper's t_c = 4e-4 s reaches 8-12% of d_s in
+  // flow, a binary collision at speed v about v t_c / (pi d). None of that stops a run. A run
+  // stops when
+  //   - an overlap exceeds overlap_limit of the smaller diameter (no contact law is valid there),
+  //   - the largest overlap is above overlap_watch and has grown at every step for longer than a
+  //     contact lasts (t_c/dt steps: a collision's overlap grows only for t_c/2),
+  //   - the mechanical energy (Energy::total, which only dissipation may lower) rose between two
+  //     checks (every energy_check_contact_times contact times) by more than
+  //     energy_rise_tolerance of the kinetic + elastic energy: a source that is not there,
+  //   - or the state is not finite, or a flowing particle is below the floor.
+  static constexpr double overlap_limit = 0.5;   // OverlapWatch::limit
+  static constexpr double overlap_watch = 0.2;   // OverlapWatch::watch
+  static constexpr double energy_check_contact_times = 10.0;
+  static constexpr double energy_rise_tolerance = 0.1;
 
   explicit Engine(const DemParams& params);
   Engine(const DemParams& params, const Scene& scene);
@@ -40,6 +84,20 @@ class Engine {
   long long step_count() const { return step_; }
   double dt() const { return dt_; }
   long long rebuild_count() const { return rebuilds_; }
+
+  // Largest overlap of the last step, and the largest since reset_peak_overlap(), relative to
+  // the smaller diameter of each pair.
+  double last_overlap() const { return watch_.last; }
+  double peak_overlap() const { return watch_.peak; }
+  void reset_peak_overlap() { watch_.reset_peak(); }
+  Energy energy() const;
+
+  // Brings the packing to rest before the run: steps under the normal component of gravity only
+  // (g_z; the base is level), with every speed capped at max_speed so that nothing lands harder
+  // than a gentle touch, until the packing is at rest (rms speed below rest_speed for rest_time;
+  // a few rattlers in their cages do not count); then velocities and spins are
+  // zeroed and the clock is set to t = 0, step 0. The contact law and parameters are the run's.
+  SettleResult settle(const SettleOptions& options);
 
   int n_particles() const { return static_cast<int>(p_.size()); }
   int n_flow() const { return p_.n_flow; }
@@ -89,7 +147,9 @@ class Engine {
   double force_phase(int thread);
   void ghost_phase(int thread);
   void check_state(double worst_move) const;
-  [[noreturn]] void throw_overlap() const;
+  void check_energy();
+  // Throws the SimulationError of a detected blow-up, naming the pair with the largest overlap.
+  [[noreturn]] void throw_overlap(OverlapWatch::Verdict why) const;
 
   DemParams params_;
   PairTable table_;
@@ -113,6 +173,12 @@ class Engine {
 
   long long step_ = 0, rebuilds_ = 0;
   double t_ = 0;
+  // Failure detector state (read only by it: the trajectory never depends on it).
+  OverlapWatch watch_;
+  double unwrap_potential_ = 0.0;   // -sum m g.(shift) of the periodic wraps so far
+  bool energy_ref_valid_ = false;
+  double energy_ref_ = 0.0;
+  long long energy_check_steps_ = 1, energy_ref_step_ = 0;
   Rng rng_;
 };
 

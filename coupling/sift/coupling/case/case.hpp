@@ -58,6 +58,15 @@ struct VerifyParams {
   QRoute q_route = QRoute::eq9;
 };
 
+// Bounds on the work and memory a case may imply, so that a typo (dem.length = 1e308,
+// cg.dz = 1e-7, time_step = "tc/1e308") is refused by `sift check` instead of exhausting the
+// machine; a user with a bigger machine raises them.
+struct LimitParams {
+  double max_particles = 1e7;        // flowing + (estimated) base particles
+  double max_particle_steps = 1e14;  // particles x time steps (the stiff paper case: 9e11)
+  double max_profile_values = 1e7;   // coarse-graining windows x profile nodes
+};
+
 struct Case {
   std::string path;            // the case file ("" for a string); relative files resolve from it
   std::string time_step_rule;  // "tc/50" when dem.time_step was given as a rule, else ""
@@ -67,6 +76,7 @@ struct Case {
   continuum::PdeParams pde;
   OutputParams output;
   VerifyParams verify;
+  LimitParams limits;
   std::string pde_q_file, pde_D_file, pde_initial_file;  // profile files, as given
   std::set<std::string> given;  // dotted keys set by the file or --set (the rest are defaults)
 

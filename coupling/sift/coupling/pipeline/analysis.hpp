@@ -64,6 +64,9 @@ struct Analysis {
   double t_e = 0;
   QRoutes q;
   std::optional<Comparison> comparison;
+  // A one-species run (n_small or n_large = 0, a control run): the fits and the verdict that
+  // need two species are not applicable; the run is complete without them.
+  bool one_species = false;
 };
 
 // windows: the accumulator's results (transient then steady). g_normal = g cos(theta).

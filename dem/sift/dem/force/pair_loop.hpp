@@ -2,8 +2,8 @@
 // The contact loops: one templated loop over a Verlet-list row for particle-particle contacts
 // (flowing partners, with reaction; base partners, fixed), and one over floor-wall candidates.
 // The law is a template parameter, so there is no per-contact virtual call; pointers are hoisted
-// into ForceView; the squared-distance test comes first; nothing in the loop throws: the worst
-// overlap is returned and checked by the caller.
+// into ForceView; the squared-distance test comes first; nothing in the loop throws: the largest
+// overlap is returned and judged by the caller (Engine's failure detector).
 #include "sift/dem/contact/pair_params.hpp"
 #include "sift/dem/neighbor/neighbor_list.hpp"
 
@@ -29,8 +29,8 @@ struct SlotRecord {
 
 // Contact forces of rows [begin, end) against the partners in (row, j, write, xi). With
 // Reaction, the partner's force and torque go to write[k]; without, the partner is a fixed base
-// particle (v = w = 0) and nothing is written for it. Returns max(delta - 0.2 min(a_i, a_j)):
-// positive means an overlap above 10% of the smaller diameter.
+// particle (v = w = 0) and nothing is written for it. Returns the largest overlap relative to
+// the smaller diameter, max delta / (2 min(a_i, a_j)) (-inf without contacts).
 //
 // Contacts are processed in batches in three passes: (1) a branch-free sweep of the listed
 // partners picks the touching ones (about half, at random: a branch there would mispredict) and
@@ -144,7 +144,7 @@ double contact_rows(const ForceView& v, int begin, int end, const int* row, cons
       omz[q] = nx * fty - ny * ftx;
       oli[q] = li;
       olj[q] = lj;
-      worst = std::max(worst, delta - 0.2 * std::min(ai, aj));
+      worst = std::max(worst, delta / (2.0 * std::min(ai, aj)));
     }
 
     // Pass 3: springs back, forces and torques onto both particles.
@@ -180,6 +180,7 @@ double contact_rows(const ForceView& v, int begin, int end, const int* row, cons
 
 // Contacts with the flat floor wall z = 0 (at rest) for the candidates cand[begin, end); the
 // spring of candidate k is (xi_x[k], ...), indexed by particle. n = e_z, delta = a_i - z_i.
+// Returns the largest overlap relative to the particle's diameter, as contact_rows does.
 template <class Law, bool Record>
 double wall_contacts(const ForceView& v, const int* cand, int begin, int end, double* xi_x,
                      double* xi_y, double* xi_z, SlotRecord rec) {
@@ -205,7 +206,7 @@ double wall_contacts(const ForceView& v, const int* cand, int begin, int end, do
     v.fz[i] += fn + ftz;
     v.tx[i] += li * fty;
     v.ty[i] -= li * ftx;
-    worst = std::max(worst, delta - 0.2 * ai);
+    worst = std::max(worst, delta / (2.0 * ai));
     if constexpr (Record) {
       rec.fx[k] = ftx;
       rec.fy[k] = fty;

@@ -6,11 +6,33 @@
 #include "sift/dem/rng.hpp"
 #include "sift/dem/scene/scene.hpp"
 
+#include <string>
+#include <vector>
+
 namespace sift::dem {
 
 // Area fraction at which random sequential addition of equal discs jams (Feder 1980; Hinrichsen,
 // Feder & Jossang 1986): base_coverage is the base's area fraction relative to it.
 inline constexpr double rsa_jamming_area_fraction = 0.5472;
+
+// Volume fraction at which 3D random sequential addition of equal spheres jams (Torquato,
+// Uche & Stillinger 2006); the thicker base fills to base_coverage of it, and the flowing
+// packing's fill_fraction must stay clear of it (at most max_fill_fraction).
+inline constexpr double rsa_jamming_volume_fraction = 0.38;
+inline constexpr double max_fill_fraction = 0.35;
+
+// The number of base particles the scene places (the RSA target; RSA may fall a few short).
+long long base_particle_target(const DemParams& p);
+
+// The scene's preconditions, as messages naming the DemParams field ("" when p is valid): what
+// make_chute_scene and Engine would otherwise refuse at run time. The case reader turns each
+// into a case-file rule.
+struct ScenePrecondition {
+  const char* field;    // e.g. "length"
+  std::string problem;  // what is wrong
+  std::string allowed;  // what is allowed
+};
+std::vector<ScenePrecondition> check_chute_scene(const DemParams& p);
 
 Scene make_chute_scene(const DemParams& p, Rng& rng);
 
