@@ -114,28 +114,28 @@ int run_cg_job(const std::string& run_file, const std::vector<std::string>& sets
   Progress progress(Progress::detect_style(o.quiet));
   progress.begin("cg", 0, static_cast<double>(names.size()), " frames");
   long used = 0;
-  for (std::size_t k = 0; k < names.size(); ++k) {
   double previous_t = -std::numeric_limits<double>::infinity();
-    if (!src.exists("dem/frames/" + names[k] + "/contacts"))
+  for (std::size_t k = 0; k < names.size(); ++k) {
     // Frames are named 000000, 000001, ... (frames_writer); another group is not skipped.
     if (names[k].size() != 6 ||
         !std::all_of(names[k].begin(), names[k].end(), [](char ch) { return ch >= '0' && ch <= '9'; }))
       throw IoError(run_file, "/dem/frames/" + names[k],
                     "unexpected group among the frames (named 000000, 000001, ...)");
+    if (!src.exists("dem/frames/" + names[k] + "/contacts"))
       throw IoError(run_file, "/dem/frames/" + names[k] + "/contacts",
                     "frame has no contacts (run with output.contacts = true)");
     const Frame f = read_frame(src, names[k], c.units.length(), c.units.time(), c.units.mass());
-    if (acc.wants(f.t)) {
     check_stored_frame(f, run_file, names[k], previous_t);
     previous_t = f.t;
+    if (acc.wants(f.t)) {
       acc.add(f);
       ++used;
     }
     progress.update(static_cast<double>(k + 1));
   }
   progress.finish();
-
   check_windows_sampled(acc, c, run_file);
+
   RunFile out(o.output, o.force, false, std::move(lock));
   out.write_header(c);
   out.root().set_attr("source_run", run_file);
@@ -186,9 +186,9 @@ int run_cg_from_job(const ForeignRun& run, const JobOptions& o) {
   if (frames == 0)
     throw IoError(run.inputs.empty() ? std::string("sift cg") : run.inputs.front(), "",
                   "no frames in the input");
+  check_windows_sampled(acc, c, run.inputs.front());
 
   RunFile out(o.output, o.force, false, std::move(lock));
-  check_windows_sampled(acc, c, run.inputs.front());
   out.write_header(c);
   out.root().set_attr("source_format", format_name(format));
   std::string files;
