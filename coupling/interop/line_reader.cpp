@@ -20,7 +20,7 @@ LineReader::LineReader(std::string path) : path_(std::move(path)) {
   if (!in_) throw ConfigError(path_, 0, "", "", "cannot open", "a readable file");
   if (std::filesystem::is_regular_file(st)) size_ = std::filesystem::file_size(path_, ec);
   if (ec) size_.reset();
-  buf_.resize(max_line + 2);
+  buf_.resize(4096);
 }
 
 bool LineReader::next(std::string& line) {
@@ -30,17 +30,32 @@ bool LineReader::next(std::string& line) {
     ++line_;
     return true;
   }
-  // Lines longer than max_line are refused rather than read whole (a binary file, /dev/zero).
-  in_.getline(buf_.data(), static_cast<std::streamsize>(buf_.size()));
-  const auto got = static_cast<std::size_t>(in_.gcount());
-  if (in_.fail() && !in_.eof() && got + 1 >= buf_.size()) {
-    ++line_;
-    fail(fmt::format("line longer than {} bytes", max_line), "a text file written by the code");
+  // Read in chunks, so that a line longer than max_line is refused rather than read whole (a
+  // binary file, /dev/zero), without a max_line buffer per reader.
+  last_.clear();
+  bool any = false;
+  for (;;) {
+    in_.getline(buf_.data(), static_cast<std::streamsize>(buf_.size()));
+    const auto got = static_cast<std::size_t>(in_.gcount());
+    any = any || got > 0;
+    if (in_.eof()) {
+      if (!any) return false;
+      last_.append(buf_.data(), got);
+      break;
+    }
+    if (in_.fail()) {
+      if (got + 1 < buf_.size()) return false;  // a read error
+      last_.append(buf_.data(), got);           // a chunk of a long line
+      in_.clear();
+      if (last_.size() > max_line) {
+        ++line_;
+        fail(fmt::format("line longer than {} bytes", max_line), "a text file written by the code");
+      }
+      continue;
+    }
+    last_.append(buf_.data(), got - 1);  // gcount counts the '\n'
+    break;
   }
-  if (got == 0 && in_.eof()) return false;
-  if (in_.fail() && !in_.eof()) return false;
-  const std::size_t len = got > 0 && !in_.eof() ? got - 1 : got;  // gcount counts the '\n'
-  last_.assign(buf_.data(), len);
   if (!last_.empty() && last_.back() == '\r') last_.pop_back();
   ++line_;
   line = last_;

@@ -151,6 +151,11 @@ TEST_CASE("interop: a directory given as a dump is named as such", "[cli][hostil
                            (dir / "atoms.dump").string() + " --config " + (dir / "io.toml").string() +
                            " -o " + (dir / "out.h5").string() + " -q"),
                   dir.string() + ": is a directory");
+  // A device that never ends a line (std::bad_alloc before): lines are bounded.
+  require_refused(run_sift("cg --from lammps /dev/zero --contacts " + (dir / "atoms.dump").string() +
+                           " --config " + (dir / "io.toml").string() + " -o " +
+                           (dir / "out.h5").string() + " -q"),
+                  "/dev/zero:1: line longer than 1048576 bytes");
   CHECK_FALSE(fs::exists(dir / "out.h5"));
   fs::remove_all(dir);
 }
