@@ -18,7 +18,7 @@ inline bool quick_flag(int argc, char** argv, const char* name) {
     if (std::strcmp(argv[k], "--quick") == 0) {
       quick = true;
     } else {
-      fmt::print(stderr, "usage: {} [--quick]\n", name);
+      fmt::print(stderr, "usage: {} [--quick] [--write-docs]\n", name);
       std::exit(2);
     }
   }

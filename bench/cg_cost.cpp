@@ -137,6 +137,7 @@ int profile(const Frame& f, int n) {
 }
 
 int main(int argc, char** argv) {
+  sift::bench::take_write_docs_flag(argc, argv);
   const Frame f = paper_frame();
   if (argc == 3 && std::string(argv[1]) == "--profile") return profile(f, std::atoi(argv[2]));
   long n_flow = 0;

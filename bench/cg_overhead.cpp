@@ -93,6 +93,7 @@ struct Row {
 }  // namespace
 
 int main(int argc, char** argv) {
+  sift::bench::take_write_docs_flag(argc, argv);
   const bool quick = sift::bench::quick_flag(argc, argv, "cg_overhead");
   const int runs = quick ? 3 : 5;
   const Case c = read_case(std::string(SIFT_SOURCE_DIR) + "/cases/paper-r1.5.toml");

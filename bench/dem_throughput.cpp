@@ -116,6 +116,7 @@ void measure(std::vector<Row>& rows, int runs) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  sift::bench::take_write_docs_flag(argc, argv);
   const bool quick = sift::bench::quick_flag(argc, argv, "dem_throughput");
   const long long steps = quick ? 400 : 2000;
   const int runs = quick ? 3 : 7;

@@ -88,6 +88,7 @@ Measurement measure(const std::string& name, const PdeParams& p, int reps) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  sift::bench::take_write_docs_flag(argc, argv);
   bool quick = false;
   int reps = 5;
   double budget_ms = -1.0;
@@ -96,7 +97,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--reps") && i + 1 < argc) reps = std::max(5, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--budget-ms") && i + 1 < argc) budget_ms = std::atof(argv[++i]);
     else {
-      fmt::print(stderr, "usage: pde_work_precision [--quick] [--reps N>=5] [--budget-ms MS]\n");
+      fmt::print(stderr, "usage: pde_work_precision [--quick] [--reps N>=5] [--budget-ms MS] [--write-docs]\n");
       return 2;
     }
   }

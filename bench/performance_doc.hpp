@@ -1,13 +1,38 @@
 #pragma once
 // Each benchmark owns one section of docs/performance.md, between
-// <!-- BEGIN name --> and <!-- END name -->; rerunning it replaces only that section.
+// <!-- BEGIN name --> and <!-- END name -->; rerunning it with --write-docs replaces only that
+// section. Without --write-docs a benchmark prints its table and leaves the checkout alone.
+#include <fmt/core.h>
+
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <string>
 
 namespace sift::bench {
 
+// Set by --write-docs (see take_write_docs_flag).
+inline bool& write_docs() {
+  static bool on = false;
+  return on;
+}
+
+// Removes --write-docs from argv (so each benchmark's own option parsing never sees it).
+inline void take_write_docs_flag(int& argc, char** argv) {
+  int out = 1;
+  for (int k = 1; k < argc; ++k) {
+    if (std::strcmp(argv[k], "--write-docs") == 0) write_docs() = true;
+    else argv[out++] = argv[k];
+  }
+  argc = out;
+}
+
 inline void update_performance_section(const std::string& name, const std::string& markdown) {
+  if (!write_docs()) {
+    fmt::print("\n{}\n(docs/performance.md unchanged: --write-docs writes this table there)\n",
+               markdown);
+    return;
+  }
   const std::string path = std::string(SIFT_SOURCE_DIR) + "/docs/performance.md";
   std::string text;
   {
