@@ -53,22 +53,8 @@ void wait_exit(int pid, int seconds = 120) {
 // sift ARGS under a file-size limit of `kib` KiB (what `ulimit -f` sets), SIGXFSZ left at its
 // default (killing) action: sift itself must turn the limit into a write error.
 SiftResult run_sift_limited(long kib, const std::string& args) {
-  const std::string cmd = "/bin/bash -c 'trap - XFSZ; ulimit -f " + std::to_string(kib) +
-                          "; CI=true exec " + SIFT_EXE + " " + args + "' 2>&1";
-  SiftResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;  // -1: killed by a signal (SIGSEGV, SIGXFSZ)
-  return r;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  return run_command("/bin/bash -c 'trap - XFSZ; ulimit -f " + std::to_string(kib) +
+                     "; CI=true exec " + SIFT_EXE + " " + args + "' 2>&1");
 }
 
 bool has(const std::string& text, const std::string& part) {

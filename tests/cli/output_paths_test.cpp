@@ -24,27 +24,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// run_sift with a time limit: a check that comes only after the run (quick.toml's full DEM takes
-// minutes) shows up as status 124, not as a hung test.
-SiftResult run_within(int seconds, const std::string& args) {
-  const std::string cmd = "CI=true timeout " + std::to_string(seconds) + " " + SIFT_EXE + " " +
-                          args + " 2>&1";
-  SiftResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 bool has(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
@@ -56,14 +35,14 @@ TEST_CASE("an output path that is a directory is refused before any work", "[cli
   const fs::path target = dir / "target";
   fs::create_directories(target);
   SECTION("sift run -o DIR --force") {
-    const auto r = run_within(60, "run " + case_path("quick.toml") + " -o " + target.string() +
+    const auto r = run_sift_within(60, "run " + case_path("quick.toml") + " -o " + target.string() +
                                       " --force -q");
     INFO(r.output);
     CHECK(r.status == 2);
     CHECK(has(r.output, target.string() + ": -o names a directory"));
   }
   SECTION("sift pde -o DIR --force") {
-    const auto r = run_within(60, "pde " + case_path("pde-homogeneous.toml") + " -o " +
+    const auto r = run_sift_within(60, "pde " + case_path("pde-homogeneous.toml") + " -o " +
                                       target.string() + " --force -q");
     INFO(r.output);
     CHECK(r.status == 2);
@@ -73,7 +52,7 @@ TEST_CASE("an output path that is a directory is refused before any work", "[cli
   SECTION("sift cg RUN -o DIR --force: before the input is even read") {
     const fs::path in = dir / "in.h5";
     { sift::h5::File f(in.string(), sift::h5::File::Mode::create_truncate); }
-    const auto r = run_within(60, "cg " + in.string() + " -o " + target.string() + " --force -q");
+    const auto r = run_sift_within(60, "cg " + in.string() + " -o " + target.string() + " --force -q");
     INFO(r.output);
     CHECK(r.status == 2);
     CHECK(has(r.output, target.string() + ": -o names a directory"));
@@ -82,7 +61,7 @@ TEST_CASE("an output path that is a directory is refused before any work", "[cli
     const fs::path in = dir / "in.h5", existing = dir / "existing.h5";
     { sift::h5::File f(in.string(), sift::h5::File::Mode::create_truncate); }
     std::ofstream(existing) << "x";
-    const auto r = run_within(60, "cg " + in.string() + " -o " + existing.string() + " -q");
+    const auto r = run_sift_within(60, "cg " + in.string() + " -o " + existing.string() + " -q");
     INFO(r.output);
     CHECK(r.status == 2);
     CHECK(has(r.output, existing.string() + ": exists; pass --force"));
@@ -94,7 +73,7 @@ TEST_CASE("sift run --report naming an existing file is refused before the DEM s
   const fs::path dir = scratch_dir("report_is_file");
   const fs::path report = dir / "report", out = dir / "out.h5";
   std::ofstream(report) << "not a folder\n";
-  const auto r = run_within(60, "run " + case_path("quick.toml") + " -o " + out.string() +
+  const auto r = run_sift_within(60, "run " + case_path("quick.toml") + " -o " + out.string() +
                                     " --report " + report.string() + " -q");
   INFO(r.output);
   CHECK(r.status == 2);
@@ -109,7 +88,7 @@ TEST_CASE("sift sweep -o naming a file is refused with exit 2 before any run", "
   const fs::path sweep = dir / "study.toml", out = dir / "out";
   std::ofstream(sweep) << "base = \"" << case_path("quick.toml") << "\"\n[axes]\n\"dem.seed\" = [1, 2]\n";
   std::ofstream(out) << "a file\n";
-  const auto r = run_within(60, "sweep " + sweep.string() + " -o " + out.string() + " -q");
+  const auto r = run_sift_within(60, "sweep " + sweep.string() + " -o " + out.string() + " -q");
   INFO(r.output);
   CHECK(r.status == 2);
   CHECK(has(r.output, out.string() + ": -o names an existing file"));
@@ -122,7 +101,7 @@ TEST_CASE("the leftovers of an interrupted run are not replaced without --resume
   const std::string out = (dir / "run.h5").string();
   std::ofstream(out + ".partial") << "partial bytes";
   std::ofstream(dir / "run.ckpt.h5") << "checkpoint bytes";
-  const auto r = run_within(60, "run " + case_path("quick.toml") + " -o " + out + " -q");
+  const auto r = run_sift_within(60, "run " + case_path("quick.toml") + " -o " + out + " -q");
   INFO(r.output);
   CHECK(r.status == 2);
   CHECK(has(r.output, out + ".partial"));
@@ -139,7 +118,7 @@ TEST_CASE("sift run --resume without the interrupted run's .partial is refused n
   const fs::path dir = scratch_dir("resume_no_partial");
   const std::string out = (dir / "run.h5").string();
   std::ofstream(dir / "run.ckpt.h5") << "checkpoint bytes";
-  const auto r = run_within(60, "run " + case_path("quick.toml") + " -o " + out + " --resume -q");
+  const auto r = run_sift_within(60, "run " + case_path("quick.toml") + " -o " + out + " --resume -q");
   INFO(r.output);
   CHECK(r.status == 2);
   CHECK(has(r.output, out + ".partial: missing"));

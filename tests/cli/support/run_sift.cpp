@@ -5,9 +5,24 @@
 
 #include <array>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 
 SiftResult run_sift(const std::string& args) {
-  const std::string cmd = std::string("CI=true ") + SIFT_EXE + " " + args + " 2>&1";
+  return run_command(std::string("CI=true ") + SIFT_EXE + " " + args + " 2>&1");
+}
+
+SiftResult run_sift_within(int seconds, const std::string& args) {
+  return run_command("CI=true timeout " + std::to_string(seconds) + " " + SIFT_EXE + " " + args +
+                     " 2>&1");
+}
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+SiftResult run_command(const std::string& cmd) {
   SiftResult r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;

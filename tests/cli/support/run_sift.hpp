@@ -9,6 +9,13 @@ struct SiftResult {
 };
 
 SiftResult run_sift(const std::string& args);
+// run_sift with a time limit (status 124 when it ran out): a check that comes only after a run
+// shows up as a failure, not as a hung test.
+SiftResult run_sift_within(int seconds, const std::string& args);
+// Any shell command, its stdout and stderr together; status -1 when killed by a signal.
+SiftResult run_command(const std::string& shell_command);
+// A file's whole contents.
+std::string slurp(const std::filesystem::path& p);
 
 // cases/NAME of the source tree.
 std::string case_path(const std::string& name);
