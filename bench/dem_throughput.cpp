@@ -137,10 +137,17 @@ int main(int argc, char** argv) {
 
   std::vector<Row> rows;
   const Scene one = replicate(e, 1), four = replicate(e, 4);
+  // The workload of cases/paper-r1.5-soft.toml: the same flowing packing with the MercuryDPM
+  // driver's t_c = 4e-4 s (0.0511 sqrt(d_s/g)) and dt = t_c/50, ten times the stiff step, so
+  // particles move ten times farther per step and the lists are rebuilt that much more often.
+  DemParams soft = paper;
+  soft.contact_time = 4e-4 / std::sqrt(0.0006 / 9.81);
+  soft.time_step = soft.contact_time / 50;
   for (int threads : {1, 2}) {
     rows.push_back(make_row("paper", paper, one, threads, false, steps));
     rows.push_back(make_row("paper", paper, one, threads, true, steps));
     rows.push_back(make_row("paper_x4", paper, four, threads, false, steps / 4));
+    rows.push_back(make_row("paper_soft", soft, one, threads, false, steps));
   }
   measure(rows, runs);
 
@@ -150,7 +157,9 @@ int main(int argc, char** argv) {
       ", t_c = 0.005, dt = 1e-4, skin 0.2), settled for t = " + fmt::format("{}", settle_time) +
       " after release, so flowing; particle-steps per second counting base particles, median of " +
       std::to_string(runs) + " runs, interleaved" + (quick ? " (--quick)" : "") +
-      ". paper_x4 is the same packing copied 4x along x. Shared 2-core machine, 1-minute load "
+      ". paper_x4 is the same packing copied 4x along x; paper_soft the same packing with "
+      "t_c = 4e-4 s (0.0511) and dt = t_c/50 (cases/paper-r1.5-soft.toml). Shared 2-core "
+      "machine, 1-minute load "
       "average at the end " + sift::bench::load_average() +
       ". Reference: LIGGGHTS 1.20e7 (1 core), 2.56e7 (2 cores) on the paper scene.\n\n"
       "| scene | threads | contacts recorded | particles | steps | median s | particle-steps/s |\n"

@@ -155,18 +155,31 @@ void Engine::set_record_contacts(bool on) {
   }
 }
 
-void Engine::build_lists_and_extend() {
-  build_neighbor_list(p_, xr_.data(), yr_.data(), zr_.data(), box_, skin_, floor_wall_, threads_, nl_);
+void Engine::finish_lists() {
+  builder_.finish(floor_wall_, threads_, nl_);
   const std::size_t ext = p_.size() + nl_.n_ghost();
   for (auto* v : {&p_.fx, &p_.fy, &p_.fz, &p_.tx, &p_.ty, &p_.tz}) v->resize(ext, 0.0);
   recorded_ = false;
   set_record_contacts(record_);
 }
 
+void Engine::build_lists_and_extend() {
+  builder_.prepare(p_, xr_.data(), yr_.data(), zr_.data(), box_, skin_, 1);
+  builder_.rows(0);
+  finish_lists();
+}
+
 void Engine::rebuild() {
+  rebuild_begin(1);
+  builder_.rows(0);
+  rebuild_end();
+}
+
+void Engine::rebuild_begin(int ranges) {
   const int nf = p_.n_flow;
   // Keep the springs of touching pairs by id: the slots are about to be renumbered.
-  SpringStore springs;
+  SpringStore& springs = pending_springs_;
+  springs = SpringStore{};
   for (int i = 0; i < nf && !nl_.row.empty(); ++i) {
     for (int k = nl_.row[i]; k < nl_.row[i + 1]; ++k)
       if (nl_.xi_x[k] != 0.0 || nl_.xi_y[k] != 0.0 || nl_.xi_z[k] != 0.0)
@@ -195,14 +208,19 @@ void Engine::rebuild() {
   xr_ = p_.x;
   yr_ = p_.y;
   zr_ = p_.z;
+  builder_.prepare(p_, xr_.data(), yr_.data(), zr_.data(), box_, skin_, ranges);
+}
+
+void Engine::rebuild_end() {
+  const int nf = p_.n_flow;
   try {
-    build_lists_and_extend();
+    finish_lists();
   } catch (const SimulationError&) {
     throw;
   } catch (const std::runtime_error& e) {
     throw SimulationError(t_, step_, -1, e.what());
   }
-
+  const SpringStore& springs = pending_springs_;
   for (int i = 0; i < nf; ++i) {
     for (int k = nl_.row[i]; k < nl_.row[i + 1]; ++k)
       springs.find(p_.id[i], p_.id[nl_.j[k]], nl_.xi_x[k], nl_.xi_y[k], nl_.xi_z[k]);
@@ -424,10 +442,22 @@ void Engine::advance_impl(long long n) {
       double worst = 0.0;
       for (double m : moved) worst = std::max(worst, m);  // +inf: a non-finite state
       if (worst > trigger) {
+        // The rebuild: thread 0 saves the springs, re-sorts and bins; every thread then finds
+        // the partners of its share of the rows; thread 0 assembles the lists.
         if (t == 0) {
           try {
             check_state(worst);
-            rebuild();
+            rebuild_begin(threads_);
+          } catch (...) {
+            error = std::current_exception();
+          }
+        }
+        barrier.arrive_and_wait();
+        if (!error) builder_.rows(t);
+        barrier.arrive_and_wait();
+        if (t == 0 && !error) {
+          try {
+            rebuild_end();
           } catch (...) {
             error = std::current_exception();
           }

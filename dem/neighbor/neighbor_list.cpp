@@ -46,22 +46,37 @@ std::vector<int> cell_order(const Particles& p, Box box, double cutoff) {
   return members;
 }
 
-void build_neighbor_list(const Particles& p, const double* xr, const double* yr, const double* zr,
-                         Box box, double skin, bool floor_wall, int threads, NeighborList& out) {
+void NeighborBuilder::prepare(const Particles& p, const double* xr, const double* yr,
+                              const double* zr, Box box, double skin, int ranges) {
+  p_ = &p;
+  xr_ = xr, yr_ = yr, zr_ = zr;
+  box_ = box;
+  skin_ = skin;
   const int nf = p.n_flow, n = static_cast<int>(p.size());
-  const double cutoff = 2.0 * max_radius(p) + skin;
-  const CellGrid g = grid_for(p, zr, box, cutoff);
-  std::vector<int> fstart, fmem, bstart, bmem;
-  bin(g, xr, yr, zr, 0, nf, fstart, fmem);
-  bin(g, xr, yr, zr, nf, n, bstart, bmem);
-  const double L = box.length, W = box.width, hL = 0.5 * L, hW = 0.5 * W;
+  grid_ = grid_for(p, zr, box, 2.0 * max_radius(p) + skin);
+  bin(grid_, xr, yr, zr, 0, nf, fstart_, fmem_);
+  bin(grid_, xr, yr, zr, nf, n, bstart_, bmem_);
+  range_.resize(std::max(1, ranges));
+  const int nr = static_cast<int>(range_.size());
+  for (int r = 0; r < nr; ++r) {
+    range_[r].first = static_cast<int>(static_cast<long long>(nf) * r / nr);
+    range_[r].last = static_cast<int>(static_cast<long long>(nf) * (r + 1) / nr);
+  }
+}
 
-  out.row.assign(nf + 1, 0);
-  out.base_row.assign(nf + 1, 0);
+void NeighborBuilder::rows(int r) {
+  const Particles& p = *p_;
+  const double *xr = xr_, *yr = yr_, *zr = zr_;
+  const CellGrid& g = grid_;
+  const double L = box_.length, W = box_.width, hL = 0.5 * L, hW = 0.5 * W, skin = skin_;
+  Range& out = range_[r];
+  out.row_len.clear();
+  out.base_len.clear();
   out.j.clear();
   out.base_j.clear();
+  out.overflow = -1;
   std::vector<int> cand;
-  for (int i = 0; i < nf; ++i) {
+  for (int i = out.first; i < out.last; ++i) {
     const double xi = xr[i], yi = yr[i], zi = zr[i], ai = p.radius[i];
     const int c = g.cell(xi, yi, zi);
     const int ix = c % g.nx, iy = (c / g.nx) % g.ny, iz = c / (g.nx * g.ny);
@@ -77,24 +92,54 @@ void build_neighbor_list(const Particles& p, const double* xr, const double* yr,
     };
     // Partners in cell order, each cell's members in index order: deterministic.
     cand.clear();
+    const std::size_t base_before = out.base_j.size();
     for (int kz = std::max(0, iz - 1); kz <= std::min(g.nz - 1, iz + 1); ++kz)
       for (int a = 0; a < my; ++a)
         for (int b = 0; b < mx; ++b) {
           const int cc = (kz * g.ny + ay[a]) * g.nx + ax[b];
-          for (int m = fstart[cc]; m < fstart[cc + 1]; ++m)
-            if (fmem[m] > i && near(fmem[m])) cand.push_back(fmem[m]);
-          for (int m = bstart[cc]; m < bstart[cc + 1]; ++m)
-            if (near(bmem[m])) out.base_j.push_back(bmem[m]);
+          // A cell's members are in ascending index order, and the half list wants j > i only:
+          // skip to the first member above i (with the particles sorted by cell, a cell is
+          // mostly all below or all above i, so half the distance tests are never made).
+          const int* first = fmem_.data() + fstart_[cc];
+          const int* last = fmem_.data() + fstart_[cc + 1];
+          if (first != last && last[-1] > i)
+            for (const int* m = first[0] > i ? first : std::upper_bound(first, last, i); m < last;
+                 ++m)
+              if (near(*m)) cand.push_back(*m);
+          for (int m = bstart_[cc]; m < bstart_[cc + 1]; ++m)
+            if (near(bmem_[m])) out.base_j.push_back(bmem_[m]);
         }
     // Ascending partner index: the partner's data is then read in memory order.
     std::sort(cand.begin(), cand.end());
     out.j.insert(out.j.end(), cand.begin(), cand.end());
-    out.row[i + 1] = static_cast<int>(out.j.size());
-    out.base_row[i + 1] = static_cast<int>(out.base_j.size());
-    if (out.row[i + 1] - out.row[i] > max_row || out.base_row[i + 1] - out.base_row[i] > max_row)
-      throw std::runtime_error("neighbour list: particle " + std::to_string(p.id[i]) +
+    out.row_len.push_back(static_cast<int>(cand.size()));
+    out.base_len.push_back(static_cast<int>(out.base_j.size() - base_before));
+    if (out.overflow < 0 && (out.row_len.back() > max_row || out.base_len.back() > max_row))
+      out.overflow = i;
+  }
+}
+
+void NeighborBuilder::finish(bool floor_wall, int threads, NeighborList& out) {
+  const Particles& p = *p_;
+  const double* zr = zr_;
+  const double skin = skin_;
+  const int nf = p.n_flow, n = static_cast<int>(p.size());
+  for (const Range& r : range_)
+    if (r.overflow >= 0)
+      throw std::runtime_error("neighbour list: particle " + std::to_string(p.id[r.overflow]) +
                                " has more than " + std::to_string(max_row) +
                                " partners (collapsed packing)");
+  out.row.assign(nf + 1, 0);
+  out.base_row.assign(nf + 1, 0);
+  out.j.clear();
+  out.base_j.clear();
+  for (const Range& r : range_) {
+    for (int k = 0; k < r.last - r.first; ++k) {
+      out.row[r.first + k + 1] = out.row[r.first + k] + r.row_len[k];
+      out.base_row[r.first + k + 1] = out.base_row[r.first + k] + r.base_len[k];
+    }
+    out.j.insert(out.j.end(), r.j.begin(), r.j.end());
+    out.base_j.insert(out.base_j.end(), r.base_j.begin(), r.base_j.end());
   }
   const std::size_t ns = out.j.size(), nb = out.base_j.size();
   out.xi_x.assign(ns, 0.0);
@@ -159,6 +204,14 @@ void build_neighbor_list(const Particles& p, const double* xr, const double* yr,
       out.wall_part[t + 1] = static_cast<int>(
           std::lower_bound(out.wall.begin(), out.wall.end(), out.part[t + 1]) - out.wall.begin());
   }
+}
+
+void build_neighbor_list(const Particles& p, const double* xr, const double* yr, const double* zr,
+                         Box box, double skin, bool floor_wall, int threads, NeighborList& out) {
+  NeighborBuilder b;
+  b.prepare(p, xr, yr, zr, box, skin, 1);
+  b.rows(0);
+  b.finish(floor_wall, threads, out);
 }
 
 }  // namespace sift::dem

@@ -17,6 +17,7 @@
 #include "sift/dem/dem_params.hpp"
 #include "sift/dem/failure/overlap_watch.hpp"
 #include "sift/dem/neighbor/neighbor_list.hpp"
+#include "sift/dem/neighbor/spring_store.hpp"
 #include "sift/dem/particles.hpp"
 #include "sift/dem/rng.hpp"
 #include "sift/dem/scene/scene.hpp"
@@ -137,7 +138,10 @@ class Engine {
   void restore_state(const State& s);
 
  private:
-  void rebuild();
+  void rebuild();                 // rebuild_begin(1), rows, rebuild_end: one thread
+  void rebuild_begin(int ranges); // springs kept by id, wrap, re-sort, bin (one thread)
+  void rebuild_end();             // lists assembled, springs restored (one thread)
+  void finish_lists();
   void build_lists_and_extend();
   template <bool Record>
   void compute_forces();
@@ -161,6 +165,8 @@ class Engine {
 
   Particles p_;
   NeighborList nl_;
+  NeighborBuilder builder_;
+  SpringStore pending_springs_;  // springs by id across a rebuild
   std::vector<double> xr_, yr_, zr_;        // positions at the last build, internal order
   std::vector<double> wxi_x_, wxi_y_, wxi_z_;  // floor-wall springs, per flowing particle
   std::vector<double> radius_by_id_, mass_by_id_;

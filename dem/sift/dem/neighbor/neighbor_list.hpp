@@ -56,8 +56,40 @@ struct Box {
 // Returns the permutation (new position k holds old particle perm[k]) by counting sort, stable.
 std::vector<int> cell_order(const Particles& p, Box box, double cutoff);
 
-// Build both lists from the reference positions (xr, yr, zr: wrapped, internal order). Springs are
-// zeroed; the caller transfers history afterwards.
+// Builds both lists in three phases, so that the threads of a parallel region share the
+// expensive middle one: prepare (bin the particles, one thread), rows (the partners of a range
+// of rows, any thread, disjoint ranges at once), finish (concatenate the ranges, thread
+// partition, ghosts, wall candidates; one thread). The lists do not depend on how the rows were
+// split into ranges: bitwise the same for any thread count.
+class NeighborBuilder {
+ public:
+  // xr, yr, zr: reference positions (wrapped, internal order); they must outlive rows().
+  void prepare(const Particles& p, const double* xr, const double* yr, const double* zr, Box box,
+               double skin, int ranges);
+  int ranges() const { return static_cast<int>(range_.size()); }
+  // The rows of range r (of ranges()): [n_flow r / ranges, n_flow (r + 1) / ranges).
+  void rows(int r);
+  // Springs are zeroed; the caller transfers history afterwards. Throws std::runtime_error for
+  // a row longer than max_row (a collapsed packing).
+  void finish(bool floor_wall, int threads, NeighborList& out);
+
+ private:
+  struct Range {
+    std::vector<int> row_len, base_len, j, base_j;
+    int first = 0, last = 0;
+    int overflow = -1;  // the first row longer than max_row, or -1
+  };
+  const Particles* p_ = nullptr;
+  const double *xr_ = nullptr, *yr_ = nullptr, *zr_ = nullptr;
+  Box box_;
+  double skin_ = 0.0;
+  CellGrid grid_;
+  std::vector<int> fstart_, fmem_, bstart_, bmem_;
+  std::vector<Range> range_;
+};
+
+// Build both lists from the reference positions (xr, yr, zr: wrapped, internal order) on one
+// thread. Springs are zeroed; the caller transfers history afterwards.
 void build_neighbor_list(const Particles& p, const double* xr, const double* yr, const double* zr,
                          Box box, double skin, bool floor_wall, int threads, NeighborList& out);
 
