@@ -311,15 +311,12 @@ void Engine::throw_overlap(OverlapWatch::Verdict why) const {
                         "blow-up, not a soft contact (is dem.time_step too large for "
                         "dem.contact_time?)",
                         100 * watch_.limit);
-  const double L = box_.length, W = box_.width;
   double worst = -1.0;
   int wi = -1, wj = -2;  // wj: a partner's internal index, or -1 for the floor wall
   for (int i = 0; i < p_.n_flow; ++i) {
     auto check = [&](int j) {
-      double dx = p_.x[i] - p_.x[j], dy = p_.y[i] - p_.y[j];
+      const double dx = box_.nearest_x(p_.x[i] - p_.x[j]), dy = box_.nearest_y(p_.y[i] - p_.y[j]);
       const double dz = p_.z[i] - p_.z[j];
-      dx -= L * std::round(dx / L);
-      dy -= W * std::round(dy / W);
       const double delta = p_.radius[i] + p_.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
       const double rel = delta / (2.0 * std::min(p_.radius[i], p_.radius[j]));
       if (!(rel <= worst)) worst = rel, wi = i, wj = j;
@@ -343,7 +340,6 @@ Energy Engine::energy() const {
   Energy e;
   const int nf = p_.n_flow;
   const double gx = gravity_.x(), gy = gravity_.y(), gz = gravity_.z();
-  const double L = box_.length, W = box_.width;
   for (int i = 0; i < nf; ++i) {
     const double m = p_.mass[i], inertia = 1.0 / p_.inv_inertia[i];
     e.kinetic += 0.5 * m * (p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i]) +
@@ -352,10 +348,8 @@ Energy Engine::energy() const {
   }
   e.potential += unwrap_potential_;
   auto spring = [&](int i, int j, double xx, double xy, double xz) {
-    double dx = p_.x[i] - p_.x[j], dy = p_.y[i] - p_.y[j];
+    const double dx = box_.nearest_x(p_.x[i] - p_.x[j]), dy = box_.nearest_y(p_.y[i] - p_.y[j]);
     const double dz = p_.z[i] - p_.z[j];
-    dx -= L * std::round(dx / L);
-    dy -= W * std::round(dy / W);
     const double delta = p_.radius[i] + p_.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
     if (delta <= 0.0) return 0.0;
     const PairParams& pp = table_(p_.species[i], p_.species[j]);

@@ -19,6 +19,7 @@
 #include "sift/coupling/pipeline/analysis.hpp"
 #include "sift/coupling/pipeline/run_output.hpp"
 #include "sift/error.hpp"
+#include "sift/dem/gravity.hpp"
 #include "sift/progress.hpp"
 
 namespace sift::coupling {
@@ -36,7 +37,7 @@ double last_window_end(const CgParams& p) {
 void write_cg_and_fit(RunFile& out, const Case& c, cg::CgAccumulator& acc) {
   const auto& windows = acc.results();
   write_cg_group(out.root(), c.cg, c.units, windows);
-  const Analysis a = analyse(c, windows, std::cos(c.dem.angle_deg * M_PI / 180.0));
+  const Analysis a = analyse(c, windows, dem::gravity_normal(c.dem.angle_deg));
   write_fit_group(out.root(), c, a);
 }
 
@@ -164,8 +165,7 @@ int run_cg_from_job(const ForeignRun& run, const JobOptions& o) {
   } else {
     source = open_lammps(format, run.inputs, run.contacts, setup.io);
   }
-  const double theta = c.dem.angle_deg * M_PI / 180.0;
-  const Eigen::Vector3d g_dir(std::sin(theta), 0.0, -std::cos(theta));
+  const Eigen::Vector3d g_dir = dem::gravity_direction(c.dem.angle_deg);
 
   cg::CgAccumulator acc(c.cg);
   Progress progress(Progress::detect_style(o.quiet));

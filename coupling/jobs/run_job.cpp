@@ -21,6 +21,7 @@
 #include "sift/coupling/pipeline/overlap_record.hpp"
 #include "sift/coupling/pipeline/run_output.hpp"
 #include "sift/error.hpp"
+#include "sift/dem/gravity.hpp"
 #include "sift/progress.hpp"
 
 namespace sift::coupling {
@@ -243,8 +244,7 @@ int run_case_job(const Case& c, const JobOptions& o) {
   const auto& windows = acc.results();
   write_cg_group(root, c.cg, c.units, windows);
   out.flush();
-  const double g_normal = std::cos(c.dem.angle_deg * M_PI / 180.0);
-  const Analysis a = analyse(c, windows, g_normal);
+  const Analysis a = analyse(c, windows, dem::gravity_normal(c.dem.angle_deg));
   write_fit_group(root, c, a);
   if (a.comparison) {
     write_pde_group(root, a.comparison->pde_params, c.units, a.comparison->pde_solution, std::nullopt);

@@ -75,8 +75,12 @@ continuum::PdeParams seeded_pde(const Case& c, double q, double D, double h,
   p.cells = c.is_given("pde.cells") ? c.pde.cells : compare_cells;
   p.rtol = c.pde.rtol;
   p.atol = c.pde.atol;
+  // Every numerical setting of the case's [pde] (sift pde honours them all; so must sift run).
   p.scheme = c.pde.scheme;
+  p.limiter = c.pde.limiter;
   p.integrator = c.pde.integrator;
+  p.cfl = c.pde.cfl;
+  p.peclet_switch = c.pde.peclet_switch;
   p.t_end = times.back();
   p.output_times = times;
   p.initial.kind = continuum::InitialKind::profile;

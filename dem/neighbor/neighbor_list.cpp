@@ -68,7 +68,8 @@ void NeighborBuilder::rows(int r) {
   const Particles& p = *p_;
   const double *xr = xr_, *yr = yr_, *zr = zr_;
   const CellGrid& g = grid_;
-  const double L = box_.length, W = box_.width, hL = 0.5 * L, hW = 0.5 * W, skin = skin_;
+  const Box box = box_;
+  const double skin = skin_;
   Range& out = range_[r];
   out.row_len.clear();
   out.base_len.clear();
@@ -83,10 +84,8 @@ void NeighborBuilder::rows(int r) {
     int ax[3], ay[3];
     const int mx = CellGrid::adjacent(ix, g.nx, ax), my = CellGrid::adjacent(iy, g.ny, ay);
     auto near = [&](int k) {
-      double dx = xi - xr[k], dy = yi - yr[k];
+      const double dx = box.nearest_x(xi - xr[k]), dy = box.nearest_y(yi - yr[k]);
       const double dz = zi - zr[k];
-      if (dx > hL) dx -= L; else if (dx < -hL) dx += L;
-      if (dy > hW) dy -= W; else if (dy < -hW) dy += W;
       const double s = ai + p.radius[k] + skin;
       return dx * dx + dy * dy + dz * dz < s * s;
     };

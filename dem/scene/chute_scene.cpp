@@ -1,5 +1,8 @@
 #include "sift/dem/scene/chute_scene.hpp"
 
+#include "sift/dem/box.hpp"
+#include "sift/dem/gravity.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -30,9 +33,8 @@ class PlacementGrid {
         for (int dx = -1; dx <= 1; ++dx) {
           const int kx = (ix + dx + nx_) % nx_, ky = (iy + dy + ny_) % ny_;
           for (int k : cells_[(kz * ny_ + ky) * nx_ + kx]) {
-            double ddx = p.x() - pos_[k].x(), ddy = p.y() - pos_[k].y();
-            ddx -= lx_ * std::round(ddx / lx_);
-            ddy -= ly_ * std::round(ddy / ly_);
+            const double ddx = Box::nearest(p.x() - pos_[k].x(), lx_);
+            const double ddy = Box::nearest(p.y() - pos_[k].y(), ly_);
             const double ddz = p.z() - pos_[k].z();
             const double s = a + rad_[k];
             if (ddx * ddx + ddy * ddy + ddz * ddz < s * s) return false;
@@ -106,8 +108,7 @@ Scene make_chute_scene(const DemParams& p, Rng& rng) {
   Scene s;
   s.length = p.length;
   s.width = p.width;
-  const double th = p.angle_deg * M_PI / 180.0;
-  s.gravity = Eigen::Vector3d(std::sin(th), 0.0, -std::cos(th));
+  s.gravity = gravity_direction(p.angle_deg);
   s.floor_wall = true;
   const double area = p.length * p.width;
   const double a_s = 0.5, a_l = 0.5 * p.size_ratio;

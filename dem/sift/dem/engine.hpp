@@ -193,12 +193,9 @@ void Engine::for_each_contact(F&& f) const {
   if (!recorded_)
     throw std::logic_error("Engine::for_each_contact: the last step did not record contacts "
                            "(call set_record_contacts(true) before stepping)");
-  const double L = box_.length, W = box_.width;
   auto point = [&](int i, int j) {
-    double dx = p_.x[i] - p_.x[j], dy = p_.y[i] - p_.y[j];
+    const double dx = box_.nearest_x(p_.x[i] - p_.x[j]), dy = box_.nearest_y(p_.y[i] - p_.y[j]);
     const double dz = p_.z[i] - p_.z[j];
-    if (dx > 0.5 * L) dx -= L; else if (dx < -0.5 * L) dx += L;
-    if (dy > 0.5 * W) dy -= W; else if (dy < -0.5 * W) dy += W;
     const Eigen::Vector3d r(dx, dy, dz);
     const double d = r.norm();
     const double delta = p_.radius[i] + p_.radius[j] - d;

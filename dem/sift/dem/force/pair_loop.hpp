@@ -58,7 +58,7 @@ double contact_rows(const ForceView& v, int begin, int end, const int* row, cons
   double* __restrict ty = v.ty;
   double* __restrict tz = v.tz;
   const PairTable& table = *v.table;
-  const double L = v.length, W = v.width, hL = 0.5 * L, hW = 0.5 * W, dt = v.dt;
+  const double L = v.length, W = v.width, dt = v.dt;
 
   // Parameters as small flat arrays, gathered by pair type inside the SIMD loop.
   double kn[n_species * n_species], gn[n_species * n_species], kt[n_species * n_species],
@@ -87,10 +87,8 @@ double contact_rows(const ForceView& v, int begin, int end, const int* row, cons
       const int si = s[i] * n_species;
       for (int k = row[i]; k < row[i + 1]; ++k) {
         const int j = pj[k];
-        double dx = xi - x[j], dy = yi - y[j];
+        const double dx = Box::nearest(xi - x[j], L), dy = Box::nearest(yi - y[j], W);
         const double dz = zi - z[j];
-        dx += dx > hL ? -L : (dx < -hL ? L : 0.0);
-        dy += dy > hW ? -W : (dy < -hW ? W : 0.0);
         const double r2 = dx * dx + dy * dy + dz * dz;
         const double sum = ai + a[j];
         const bool touch = r2 < sum * sum;

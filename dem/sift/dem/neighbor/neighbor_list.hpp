@@ -12,6 +12,7 @@
 // only writer there), otherwise to a ghost entry of the owning thread's private block; after the
 // loop every thread adds the ghosts aimed at its own range in ghost order. Sums therefore happen
 // in a fixed order for a given thread count: results are bitwise deterministic, with no atomics.
+#include "sift/dem/box.hpp"
 #include "sift/dem/neighbor/cell_grid.hpp"
 
 #include <vector>
@@ -46,10 +47,6 @@ struct NeighborList {
 
   int n_ghost() const { return static_cast<int>(ghost_target.size()); }
   std::size_t n_slots() const { return j.size(); }
-};
-
-struct Box {
-  double length = 1, width = 1;
 };
 
 // Sort key for spatial reordering: each flowing particle's cell in a grid of the given cutoff.
