@@ -209,16 +209,48 @@ TEST_CASE("cg identities: contact stress equals the contact-by-contact definitio
     }
 }
 
-TEST_CASE("cg identities: beta^s + beta^l = 0 exactly", "[cg]") {
+// beta^v (DESIGN §3) summed contact by contact, with the library's kernel value and nothing of
+// its depositing machinery: the force on the small particle of every small-large contact,
+// spread with phi(z - c_z) / A for the branch split, and with the mean of the two centres'
+// kernels for the equal split (each constituent then owns half of the whole line r_i -> r_j,
+// and only that placement keeps its momentum balance exact). (The old check,
+// beta^s + beta^l = 0, held by construction.)
+TEST_CASE("cg identities: beta is the small-large contact force density, contact by contact",
+          "[cg]") {
   const Frame f = random_frame(4);
   for (KernelKind kind : all_kernels)
     for (StressSplit split : all_splits) {
       const CgParams p = params_for(kind, split);
-      const CgFields c = coarse_grain(f, p, make_grid(p, f));
-      REQUIRE(max_abs(c.part[small].beta) > 0);
-      for (std::size_t n = 0; n < c.part[small].beta.size(); ++n)
-        CHECK(c.part[small].beta[n] + c.part[large].beta[n] == 0.0);
-      CHECK(max_abs(c.mixture.beta) == 0.0);
+      const ProfileGrid g = make_grid(p, f);
+      const CgFields c = coarse_grain(f, p, g);
+      with_kernel(kind, p.width, [&](const auto& k) {
+        std::vector<Eigen::Vector3d> ref(static_cast<std::size_t>(g.nz), Eigen::Vector3d::Zero());
+        double scale = 0.0;
+        int pairs = 0;
+        for (const Contact& ct : f.contacts) {
+          if (ct.j < 0) continue;  // the floor wall is set W
+          const int si = f.species[ct.i], sj = f.species[ct.j];
+          if (si == base || sj == base || si == sj) continue;
+          ++pairs;
+          const Eigen::Vector3d on_small = si == small ? ct.force : Eigen::Vector3d(-ct.force);
+          for (long n = 0; n < g.nz; ++n) {
+            const double z = g.z(n);
+            const double phi =
+                split == StressSplit::branch
+                    ? k.value(z - ct.point.z())
+                    : 0.5 * (k.value(z - f.position[ct.i].z()) + k.value(z - f.position[ct.j].z()));
+            ref[n] += on_small * phi / f.area;
+          }
+        }
+        REQUIRE(pairs > 0);
+        for (const auto& r : ref) scale = std::max(scale, r.cwiseAbs().maxCoeff());
+        REQUIRE(scale > 0);
+        for (long n = 0; n < g.nz; ++n)
+          for (int a = 0; a < 3; ++a) {
+            CHECK(c.part[small].beta[3 * n + a] == Approx(ref[n][a]).margin(1e-12 * scale));
+            CHECK(c.part[large].beta[3 * n + a] == Approx(-ref[n][a]).margin(1e-12 * scale));
+          }
+      });
     }
 }
 
