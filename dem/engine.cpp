@@ -136,8 +136,6 @@ Engine::Engine(const DemParams& params, const Scene& scene)
   wxi_z_.assign(n_flow, 0.0);
   energy_check_steps_ = std::max<long long>(
       1, std::llround(energy_check_contact_times * params.contact_time / dt_));
-  watch_.limit = overlap_limit;
-  watch_.watch = overlap_watch;
   // A collision's overlap grows for t_c/2; growth for longer than t_c is a blow-up.
   watch_.growth_limit = std::max<long long>(2, std::llround(params.contact_time / dt_));
   rebuild();
@@ -293,11 +291,9 @@ void Engine::compute_forces() {
     ghost_phase(t);
   }
   recorded_ = Record;
-  OverlapWatch w = watch_;
-  w.growth = 0;  // a lone evaluation continues no growth
-  const OverlapWatch::Verdict v = w.observe(worst);
-  watch_.last = w.last, watch_.peak = w.peak;
-  if (v == OverlapWatch::Verdict::above_limit) throw_overlap(v);
+  watch_.growth = 0;  // a lone evaluation continues no growth
+  if (watch_.observe(worst) == OverlapWatch::Verdict::above_limit)
+    throw_overlap(OverlapWatch::Verdict::above_limit);
 }
 
 void Engine::throw_overlap(OverlapWatch::Verdict why) const {

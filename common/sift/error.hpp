@@ -67,9 +67,11 @@ class SimulationError : public std::runtime_error {
   long long step() const { return step_; }
   long long particle() const { return particle_; }
   const std::string& what_happened() const { return what_happened_; }
-  // The same error with t multiplied by time_scale and printed with unit (e.g. " s").
-  SimulationError in_units(double time_scale, const std::string& unit) const {
-    return SimulationError(t_ * time_scale, step_, particle_, what_happened_, unit);
+  // The same error with t multiplied by time_scale and printed with unit (e.g. " s"), and
+  // `prefix` before what happened (e.g. "while settling before t = 0: ").
+  SimulationError in_units(double time_scale, const std::string& unit,
+                           const std::string& prefix = "") const {
+    return SimulationError(t_ * time_scale, step_, particle_, prefix + what_happened_, unit);
   }
 
  private:

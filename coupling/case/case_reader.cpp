@@ -229,8 +229,8 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where) {
   // The scene's and the engine's own preconditions, so that what check accepts, run can start.
   for (const auto& bad : dem::check_chute_scene(d)) {
     std::string allowed = bad.allowed;
-    if (allowed == "> 2 (d_l + 2 skin)")
-      allowed += fmt::format(" = {}", c.units.to_user(2 * (d.size_ratio + 2 * d.skin), Dim::length));
+    if (bad.length_bound > 0)
+      allowed += fmt::format(" = {}", c.units.to_user(bad.length_bound, Dim::length));
     check.fail("dem." + std::string(bad.field), bad.problem, allowed);
   }
   // Work and memory the case implies, against [limits].

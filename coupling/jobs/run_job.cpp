@@ -68,8 +68,7 @@ void save(const std::string& path, const Case& c, const dem::Engine& engine,
 std::string time_unit(const Case& c) { return c.units.si ? " s" : ""; }
 
 SimulationError in_case_units(const SimulationError& e, const Case& c, const std::string& prefix = "") {
-  return SimulationError(c.units.to_user(e.t(), Dim::time), e.step(), e.particle(),
-                         prefix + e.what_happened(), time_unit(c));
+  return e.in_units(c.units.to_user(1.0, Dim::time), time_unit(c), prefix);
 }
 
 // Settles the loose packing before t = 0 (Engine::settle), with a progress line.

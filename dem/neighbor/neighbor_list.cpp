@@ -205,12 +205,4 @@ void NeighborBuilder::finish(bool floor_wall, int threads, NeighborList& out) {
   }
 }
 
-void build_neighbor_list(const Particles& p, const double* xr, const double* yr, const double* zr,
-                         Box box, double skin, bool floor_wall, int threads, NeighborList& out) {
-  NeighborBuilder b;
-  b.prepare(p, xr, yr, zr, box, skin, 1);
-  b.rows(0);
-  b.finish(floor_wall, threads, out);
-}
-
 }  // namespace sift::dem

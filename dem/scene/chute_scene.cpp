@@ -79,8 +79,8 @@ long long base_particle_target(const DemParams& p) {
 
 std::vector<ScenePrecondition> check_chute_scene(const DemParams& p) {
   std::vector<ScenePrecondition> out;
-  auto add = [&](const char* f, std::string problem, std::string allowed) {
-    out.push_back({f, std::move(problem), std::move(allowed)});
+  auto add = [&](const char* f, std::string problem, std::string allowed, double bound = 0.0) {
+    out.push_back({f, std::move(problem), std::move(allowed), bound});
   };
   if (p.n_small < 0 || p.n_large < 0) add("n_small", "a negative particle count", ">= 0");
   if (p.n_small + static_cast<long long>(p.n_large) < 1) add("n_small", "no flowing particles", ">= 1 in all");
@@ -93,10 +93,10 @@ std::vector<ScenePrecondition> check_chute_scene(const DemParams& p) {
   // The conditional minimum image of the pair loops needs every listed pair, up to the next
   // build, closer than half the box (Engine).
   const double min_side = 2.0 * (p.size_ratio + 2.0 * p.skin);
-  if (!(p.length > min_side)) add("length", "box too short for the periodic neighbour search",
-                                  "> 2 (d_l + 2 skin)");
-  if (!(p.width > min_side)) add("width", "box too narrow for the periodic neighbour search",
-                                 "> 2 (d_l + 2 skin)");
+  if (!(p.length > min_side))
+    add("length", "box too short for the periodic neighbour search", "> 2 (d_l + 2 skin)", min_side);
+  if (!(p.width > min_side))
+    add("width", "box too narrow for the periodic neighbour search", "> 2 (d_l + 2 skin)", min_side);
   return out;
 }
 

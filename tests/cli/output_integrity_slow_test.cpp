@@ -57,9 +57,6 @@ SiftResult run_sift_limited(long kib, const std::string& args) {
                      "; CI=true exec " + SIFT_EXE + " " + args + "' 2>&1");
 }
 
-bool has(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
 
 // A whole, readable run file: root attributes, the DEM's and the comparison's groups.
 void check_complete_run_file(const std::string& path) {

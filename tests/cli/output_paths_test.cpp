@@ -22,14 +22,6 @@
 
 namespace fs = std::filesystem;
 
-namespace {
-
-bool has(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
-
-}  // namespace
-
 TEST_CASE("an output path that is a directory is refused before any work", "[cli][output]") {
   const fs::path dir = scratch_dir("out_is_dir");
   const fs::path target = dir / "target";

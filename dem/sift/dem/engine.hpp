@@ -9,7 +9,7 @@
 //
 // Failures throw sift::SimulationError{t, step, particle id, what} (t in the engine's scaled time)
 // when the physics is broken, not when contacts are merely soft (see "Failure detector" below):
-// a non-finite state, an overlap beyond overlap_limit, an overlap that keeps growing step after
+// a non-finite state, an overlap beyond OverlapWatch::limit, an overlap that keeps growing step after
 // step for longer than a contact lasts, mechanical energy that rises without a source, or a
 // flowing particle below the floor.
 #include "sift/dem/contact/linear_spring_dashpot.hpp"
@@ -63,15 +63,13 @@ class Engine {
   // Failure detector. Soft contacts overlap: the paper's t_c = 4e-4 s reaches 8-12% of d_s in
   // flow, a binary collision at speed v about v t_c / (pi d). None of that stops a run. A run
   // stops when
-  //   - an overlap exceeds overlap_limit of the smaller diameter (no contact law is valid there),
-  //   - the largest overlap is above overlap_watch and has grown at every step for longer than a
+  //   - an overlap exceeds OverlapWatch::limit of the smaller diameter (no contact law is valid),
+  //   - the largest overlap is above OverlapWatch::watch and has grown at every step for longer than a
   //     contact lasts (t_c/dt steps: a collision's overlap grows only for t_c/2),
   //   - the mechanical energy (Energy::total, which only dissipation may lower) rose between two
   //     checks (every energy_check_contact_times contact times) by more than
   //     energy_rise_tolerance of the kinetic + elastic energy: a source that is not there,
   //   - or the state is not finite, or a flowing particle is below the floor.
-  static constexpr double overlap_limit = 0.5;   // OverlapWatch::limit
-  static constexpr double overlap_watch = 0.2;   // OverlapWatch::watch
   static constexpr double energy_check_contact_times = 10.0;
   static constexpr double energy_rise_tolerance = 0.1;
 

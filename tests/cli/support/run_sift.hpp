@@ -14,6 +14,10 @@ SiftResult run_sift(const std::string& args);
 SiftResult run_sift_within(int seconds, const std::string& args);
 // Any shell command, its stdout and stderr together; status -1 when killed by a signal.
 SiftResult run_command(const std::string& shell_command);
+// Whether text contains part.
+inline bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
 // A file's whole contents.
 std::string slurp(const std::filesystem::path& p);
 

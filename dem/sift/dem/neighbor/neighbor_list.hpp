@@ -85,9 +85,5 @@ class NeighborBuilder {
   std::vector<Range> range_;
 };
 
-// Build both lists from the reference positions (xr, yr, zr: wrapped, internal order) on one
-// thread. Springs are zeroed; the caller transfers history afterwards.
-void build_neighbor_list(const Particles& p, const double* xr, const double* yr, const double* zr,
-                         Box box, double skin, bool floor_wall, int threads, NeighborList& out);
 
 }  // namespace sift::dem

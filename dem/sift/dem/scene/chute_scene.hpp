@@ -31,6 +31,8 @@ struct ScenePrecondition {
   const char* field;    // e.g. "length"
   std::string problem;  // what is wrong
   std::string allowed;  // what is allowed
+  double length_bound = 0.0;  // > 0: the bound in `allowed` is this length (d_s), for messages in
+                              // the case's units
 };
 std::vector<ScenePrecondition> check_chute_scene(const DemParams& p);
 
