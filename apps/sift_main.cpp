@@ -54,13 +54,16 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   CommonOptions run_o, pde_o, check_o;
-  int threads = 0;
+  int threads = 0, ranks = 0;
   bool resume = false;
   std::string report_dir;
   auto* run = app.add_subcommand("run", "the whole case: DEM, coarse-graining, fits, PDE, verdict");
   add_case_options(run, run_o, true);
   run->add_option("--threads", threads, "OpenMP threads (overrides dem.threads)")
       ->check(CLI::Range(1, 256));
+  run->add_option("--ranks", ranks, "MPI ranks of LAMMPS (dem.engine = \"lammps\"; mpirun, or "
+                                     "srun inside a Slurm allocation)")
+      ->check(CLI::Range(1, 1 << 20));
   run->add_flag("--resume", resume, "continue an interrupted run from its checkpoint");
   run->add_option("--report", report_dir, "report folder (default: OUTPUT name + _report)");
 
@@ -92,6 +95,21 @@ int main(int argc, char** argv) {
   cg->add_option("-o,--output", cg_o.output, "run file to write (default: INPUT name + _cg.h5)");
   cg->add_flag("--force", cg_o.force, "overwrite an existing output");
   cg->add_flag("-q,--quiet", cg_o.quiet, "no progress output");
+
+  coupling::CrosscheckOptions cross_o;
+  bool cross_no_plots = false;
+  auto* cross = app.add_subcommand(
+      "crosscheck", "the case on sift's engine and on LAMMPS, statistics compared (docs/engines.md)");
+  cross->add_option("CASE", cross_o.case_path, "case file (TOML)")->required()->check(CLI::ExistingFile);
+  cross->add_option("--set", cross_o.sets, "override a case key on both engines");
+  cross->add_option("--set-lammps", cross_o.lammps_sets,
+                    "override a key on the LAMMPS side only (to see the comparison fail)");
+  cross->add_option("--seeds", cross_o.seeds, "realisations per engine (dem.seed, seed + 1, ...)")
+      ->check(CLI::Range(1, 1000));
+  cross->add_option("--ranks", cross_o.ranks, "MPI ranks of each LAMMPS run")->check(CLI::Range(1, 1 << 20));
+  cross->add_option("-o,--output", cross_o.output_dir, "folder of the runs and the report (default: CASE name + _crosscheck)");
+  cross->add_flag("--no-plots", cross_no_plots, "no PNG plots");
+  cross->add_flag("-q,--quiet", cross_o.quiet, "no progress output");
 
   std::string sweep_path;
   coupling::SweepOptions sweep_o;
@@ -159,6 +177,11 @@ int main(int argc, char** argv) {
       jo.quiet = run_o.quiet;
       jo.resume = resume;
       jo.report_dir = report_dir;
+      if (ranks > 0 && c.engine != coupling::DemEngine::lammps)
+        throw ConfigError("--ranks", 0, "--ranks", std::to_string(ranks),
+                          "MPI ranks are for the LAMMPS engine; sift's engine uses threads",
+                          "--threads N, or --set dem.engine=\"lammps\"");
+      jo.ranks = ranks;
       return coupling::run_case_job(c, jo);
     }
     if (*cg) {
@@ -181,6 +204,10 @@ int main(int argc, char** argv) {
       return coupling::run_cg_job(cg_inputs.front(), cg_o.sets, jo);
     }
     if (*sweep) return coupling::run_sweep_job(sweep_path, sweep_o);
+    if (*cross) {
+      cross_o.plots = !cross_no_plots;
+      return coupling::run_crosscheck_job(cross_o);
+    }
   } catch (const ConfigError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return exit_usage;

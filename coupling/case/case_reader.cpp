@@ -14,6 +14,7 @@
 #include "sift/coupling/case/case_schema.hpp"
 #include "sift/dem/scene/chute_scene.hpp"
 #include "sift/coupling/case/profile_file.hpp"
+#include "sift/coupling/lammps/lammps_process.hpp"
 #include "sift/error.hpp"
 
 namespace sift::coupling {
@@ -300,6 +301,25 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where) {
   if (o.contacts && o.frames_interval == 0)
     check.fail("output.contacts", "contacts are stored with frames, and frames are off",
                "set output.frames_interval > 0");
+
+  // What the LAMMPS engine cannot do (coupling/lammps/): refused here, not after the start.
+  if (c.engine == DemEngine::lammps) {
+    const std::string with = "with dem.engine = \"lammps\"";
+    if (d.settle_speed > 0)
+      check.fail("dem.settle_speed", "no settling phase " + with, "0, or dem.engine = \"sift\"");
+    if (o.frames_interval > 0)
+      check.fail("output.frames_interval",
+                 "LAMMPS's dumps are coarse-grained as they come and removed, not stored as frames",
+                 "0 " + with + ", or dem.engine = \"sift\"");
+    const double n = cg.sample_interval / d.time_step;
+    if (std::abs(n - std::round(n)) > 1e-6 * n)
+      check.fail("cg.sample_interval",
+                 fmt::format("{:.6g} time steps, not a whole number: LAMMPS dumps every N steps", n),
+                 "a multiple of dem.time_step " + with);
+    if (!lammps::find_lmp())
+      check.fail("dem.engine", "LAMMPS's lmp is not on PATH (nor named by $SIFT_LMP)",
+                 "install Debian's lammps (scripts/install-deps --with-lammps), or \"sift\"");
+  }
 
   auto& p = c.pde;
   if (!p.output_times.empty() && p.output_times.back() > p.t_end * (1 + eps))

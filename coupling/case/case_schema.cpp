@@ -347,6 +347,11 @@ std::vector<KeySpec> build_schema() {
                       "random seed of base and initial packing"));
   k.push_back(integer<int>("dem.threads", [](Case& c) -> int& { return c.dem.threads; }, 1, 256,
                       "OpenMP threads (--threads overrides)"));
+  k.push_back(choice<DemEngine>("dem.engine", [](Case& c) -> DemEngine& { return c.engine; },
+                                {{"sift", DemEngine::sift}, {"lammps", DemEngine::lammps}},
+                                "the DEM engine: sift's own, or LAMMPS (lmp, under mpirun with "
+                                "`sift run --ranks R`) on the same scene and contact law "
+                                "(docs/engines.md)"));
   k.push_back(number("dem.tangential_stiffness_ratio", Dim::none,
                      [](Case& c) -> double& { return c.dem.tangential_stiffness_ratio; },
                      non_negative(), "k_t / k_n"));

@@ -1,7 +1,8 @@
 // LAMMPS and LIGGGHTS text dumps (docs/interop.md has the input-script lines):
 //   particles, `dump custom`:  ITEM: TIMESTEP / [ITEM: TIME] / ITEM: NUMBER OF ATOMS / ITEM: BOX
 //     BOUNDS (3 lines lo hi) / ITEM: ATOMS <columns>, columns found by name: id type x|xu y|yu
-//     z|zu vx vy vz radius [mass], others ignored;
+//     z|zu vx vy vz radius [mass] [v_wall_fx v_wall_fy v_wall_fz: the floor wall z = 0's force
+//     on the atom, as sift's LAMMPS deck writes it], others ignored;
 //   contacts, `dump local`:    ITEM: TIMESTEP / ITEM: NUMBER OF ENTRIES / ITEM: BOX BOUNDS /
 //     ITEM: ENTRIES <columns>, columns by position:
 //     LAMMPS (14): patom1 patom2 dist force fx fy fz p1 p2 p3 p4 p10 p11 p12
@@ -17,6 +18,7 @@
 #include <map>
 #include <optional>
 
+#include "sift/coupling/cg/contact_point.hpp"
 #include "sift/coupling/interop/frame_source.hpp"
 #include "sift/coupling/interop/line_reader.hpp"
 #include "sift/error.hpp"
@@ -215,7 +217,9 @@ class LammpsSource final : public FrameSource {
     const int id = col({"id"}, true), type = col({"type"}, true), x = col({"x", "xu"}, true),
               y = col({"y", "yu"}, true), z = col({"z", "zu"}, true), vx = col({"vx"}, true),
               vy = col({"vy"}, true), vz = col({"vz"}, true), radius = col({"radius"}, true),
-              mass = col({"mass"}, false);
+              mass = col({"mass"}, false), wfx = col({"v_wall_fx"}, false),
+              wfy = col({"v_wall_fy"}, false), wfz = col({"v_wall_fz"}, false);
+    const bool wall = wfx >= 0 && wfy >= 0 && wfz >= 0;
     const int ncol = static_cast<int>(h.columns.size());
     const long header = atoms_.at().line();
     check_count(atoms_, h, "NUMBER OF ATOMS");
@@ -234,6 +238,17 @@ class LammpsSource final : public FrameSource {
       p.radius = v[radius];
       if (mass >= 0) p.mass = v[mass];
       p.line = atoms_.at().line();
+      // The floor wall's force on this atom (fix wall/gran's per-atom contacts, summed in a
+      // variable): a contact with the wall z = 0 at the middle of its overlap (DESIGN §2).
+      if (wall && (v[wfx] != 0.0 || v[wfy] != 0.0 || v[wfz] != 0.0)) {
+        RawContact& c = f.contacts.emplace_back();
+        c.id_i = p.id;
+        c.id_j = RawContact::wall;
+        c.force = {v[wfx], v[wfy], v[wfz]};
+        c.has_point = true;
+        c.point = cg::wall_contact_point(p.position, p.radius);
+        c.line = p.line;
+      }
     }
   }
 

@@ -34,34 +34,14 @@ std::string checkpoint_path(const std::string& run_file_path) {
   return p + ".ckpt.h5";
 }
 
-void write_checkpoint(const std::string& path, const dem::State& s, const std::string& case_toml,
-                      const std::function<void(const h5::Group&)>& extra) {
+void write_checkpoint_file(const std::string& path, const std::string& case_toml,
+                           const std::function<void(const h5::Group&)>& body) {
   const std::string tmp = path + ".tmp";
   try {
     h5::File f(tmp, h5::File::Mode::create_truncate);
     const h5::Group root = f.root();
     root.set_attr("case_toml", case_toml);
-    const h5::Group g = root.require_group("dem_state");
-    g.set_attr("t", s.t);
-    g.set_attr("step", static_cast<std::int64_t>(s.step));
-    g.set_attr("rebuilds", static_cast<std::int64_t>(s.rebuilds));
-    g.set_attr("threads", static_cast<std::int64_t>(s.threads));
-    const std::uint64_t n = s.position.size() / 3;
-    g.write("position", s.position, {n, 3});
-    g.write("velocity", s.velocity, {n, 3});
-    g.write("omega", s.omega, {n, 3});
-    g.write("force", s.force, {n, 3});
-    g.write("torque", s.torque, {n, 3});
-    g.write("reference_position", s.reference_position, {s.reference_position.size() / 3, 3});
-    write_ints(g, "order", s.order);
-    write_ints(g, "spring_i", s.spring_i);
-    write_ints(g, "spring_j", s.spring_j);
-    g.write("spring", s.spring, {s.spring.size() / 3, 3});
-    g.write("wall_spring", s.wall_spring, {s.wall_spring.size() / 3, 3});
-    std::vector<std::int64_t> rng(s.rng.size());
-    for (std::size_t k = 0; k < rng.size(); ++k) rng[k] = std::bit_cast<std::int64_t>(s.rng[k]);
-    g.write("rng", std::span<const std::int64_t>(rng), h5::Dims{rng.size()});
-    if (extra) extra(root);
+    body(root);
     root.set_attr("complete", std::int64_t{1});
     f.flush();
     f.close();
@@ -84,6 +64,42 @@ void write_checkpoint(const std::string& path, const dem::State& s, const std::s
     std::filesystem::remove(tmp, ec);
     throw;
   }
+}
+
+void read_checkpoint_file(const std::string& path, std::string* case_toml,
+                          const std::function<void(const h5::Group&)>& body) {
+  h5::File f(path, h5::File::Mode::read_only);
+  const h5::Group root = f.root();
+  if (!root.has_attr("complete")) throw IoError(path, "/", "checkpoint is incomplete");
+  if (case_toml) *case_toml = root.attr_string("case_toml");
+  body(root);
+}
+
+void write_checkpoint(const std::string& path, const dem::State& s, const std::string& case_toml,
+                      const std::function<void(const h5::Group&)>& extra) {
+  write_checkpoint_file(path, case_toml, [&](const h5::Group& root) {
+    const h5::Group g = root.require_group("dem_state");
+    g.set_attr("t", s.t);
+    g.set_attr("step", static_cast<std::int64_t>(s.step));
+    g.set_attr("rebuilds", static_cast<std::int64_t>(s.rebuilds));
+    g.set_attr("threads", static_cast<std::int64_t>(s.threads));
+    const std::uint64_t n = s.position.size() / 3;
+    g.write("position", s.position, {n, 3});
+    g.write("velocity", s.velocity, {n, 3});
+    g.write("omega", s.omega, {n, 3});
+    g.write("force", s.force, {n, 3});
+    g.write("torque", s.torque, {n, 3});
+    g.write("reference_position", s.reference_position, {s.reference_position.size() / 3, 3});
+    write_ints(g, "order", s.order);
+    write_ints(g, "spring_i", s.spring_i);
+    write_ints(g, "spring_j", s.spring_j);
+    g.write("spring", s.spring, {s.spring.size() / 3, 3});
+    g.write("wall_spring", s.wall_spring, {s.wall_spring.size() / 3, 3});
+    std::vector<std::int64_t> rng(s.rng.size());
+    for (std::size_t k = 0; k < rng.size(); ++k) rng[k] = std::bit_cast<std::int64_t>(s.rng[k]);
+    g.write("rng", std::span<const std::int64_t>(rng), h5::Dims{rng.size()});
+    if (extra) extra(root);
+  });
 }
 
 namespace {
@@ -134,31 +150,31 @@ std::string case_changes(const std::string& checkpoint_case, const std::string& 
 
 dem::State read_checkpoint(const std::string& path, std::string* case_toml,
                            const std::function<void(const h5::Group&)>& extra) {
-  h5::File f(path, h5::File::Mode::read_only);
-  const h5::Group root = f.root();
-  if (!root.has_attr("complete")) throw IoError(path, "/", "checkpoint is incomplete");
-  if (case_toml) *case_toml = root.attr_string("case_toml");
-  const h5::Group g = root.open_group("dem_state");
   dem::State s;
-  s.t = g.attr_double("t");
-  s.step = g.attr_int64("step");
-  s.rebuilds = g.attr_int64("rebuilds");
-  s.threads = static_cast<int>(g.attr_int64("threads"));
-  s.position = g.read_double("position");
-  s.velocity = g.read_double("velocity");
-  s.omega = g.read_double("omega");
-  s.force = g.read_double("force");
-  s.torque = g.read_double("torque");
-  s.reference_position = g.read_double("reference_position");
-  s.order = read_ints(g, "order");
-  s.spring_i = read_ints(g, "spring_i");
-  s.spring_j = read_ints(g, "spring_j");
-  s.spring = g.read_double("spring");
-  s.wall_spring = g.read_double("wall_spring");
-  const auto rng = g.read_int64("rng");
-  if (rng.size() != s.rng.size()) throw IoError(path, "/dem_state/rng", "wrong size");
-  for (std::size_t k = 0; k < rng.size(); ++k) s.rng[k] = std::bit_cast<std::uint64_t>(rng[k]);
-  if (extra) extra(root);
+  read_checkpoint_file(path, case_toml, [&](const h5::Group& root) {
+    if (!root.exists("dem_state"))
+      throw IoError(path, "/dem_state", "not a checkpoint of sift's engine");
+    const h5::Group g = root.open_group("dem_state");
+    s.t = g.attr_double("t");
+    s.step = g.attr_int64("step");
+    s.rebuilds = g.attr_int64("rebuilds");
+    s.threads = static_cast<int>(g.attr_int64("threads"));
+    s.position = g.read_double("position");
+    s.velocity = g.read_double("velocity");
+    s.omega = g.read_double("omega");
+    s.force = g.read_double("force");
+    s.torque = g.read_double("torque");
+    s.reference_position = g.read_double("reference_position");
+    s.order = read_ints(g, "order");
+    s.spring_i = read_ints(g, "spring_i");
+    s.spring_j = read_ints(g, "spring_j");
+    s.spring = g.read_double("spring");
+    s.wall_spring = g.read_double("wall_spring");
+    const auto rng = g.read_int64("rng");
+    if (rng.size() != s.rng.size()) throw IoError(path, "/dem_state/rng", "wrong size");
+    for (std::size_t k = 0; k < rng.size(); ++k) s.rng[k] = std::bit_cast<std::uint64_t>(rng[k]);
+    if (extra) extra(root);
+  });
   return s;
 }
 

@@ -15,6 +15,8 @@
 #include "sift/coupling/io/output_lock.hpp"
 #include "sift/coupling/io/run_file.hpp"
 #include "sift/coupling/jobs.hpp"
+#include "sift/coupling/lammps/lammps_dem.hpp"
+#include "sift/version.hpp"
 #include "sift/coupling/pde_output.hpp"
 #include "sift/coupling/pipeline/analysis.hpp"
 #include "sift/coupling/pipeline/engine_frame.hpp"
@@ -89,46 +91,39 @@ dem::SettleResult settle(dem::Engine& engine, const Case& c, bool quiet) {
   }
 }
 
-}  // namespace
+// The checkpoint's case must be this case: a resumed run with other parameters would be neither.
+void refuse_changed_case(const std::string& stored_case, const Case& c, const std::string& ckpt) {
+  if (const std::string now = format_case(c); stored_case != now) {
+    const std::string changes = case_changes(stored_case, now);
+    throw ConfigError(c.path, 0, "", "",
+                      fmt::format("the case differs from the one the checkpoint {} was made "
+                                  "with: {}",
+                                  ckpt, changes.empty() ? "(formatting only)" : changes),
+                      "resume with the same case and --set values, or start over (--force "
+                      "instead of --resume)");
+  }
+}
 
-int run_case_job(const Case& c, const JobOptions& o) {
+DemRecord record_of(const dem::Engine& engine, const Case& c) {
+  DemRecord r;
+  r.engine = "sift";
+  r.engine_version = fmt::format("sift {} ({})", version, git_commit);
+  r.n_flow = engine.n_flow();
+  r.n_base = engine.n_base();
+  r.steps = engine.step_count();
+  r.dt = engine.dt();
+  r.gravity = engine.gravity();
+  r.workers = c.dem.threads;
+  return r;
+}
+
+// sift's own engine, with on-the-fly coarse-graining, stored frames and checkpoints.
+DemRecord run_sift_dem(const Case& c, const JobOptions& o, RunFile& out, cg::CgAccumulator& acc,
+                       LoopState& loop) {
   const std::string ckpt = checkpoint_path(o.output);
-  // Every output path is checked before the DEM starts, not found wrong after it.
-  check_output_file(o.output, "-o");
-  check_output_file(ckpt, "the checkpoint");
-  if (c.output.frames_interval > 0) {
-    std::string xdmf_path = o.output;
-    if (xdmf_path.ends_with(".h5")) xdmf_path.resize(xdmf_path.size() - 3);
-    check_output_file(xdmf_path + ".xdmf", "the XDMF file beside -o");
-  }
-  check_output_dir(o.report_dir.empty() ? report_dir_for(o.output) : o.report_dir,
-                   o.report_dir.empty() ? "the report folder" : "--report");
-  // One writer per output: locked before anything of an earlier run is read or truncated.
-  OutputLock lock(o.output);
-  namespace fs = std::filesystem;
-  const std::string partial = o.output + ".partial";
-  if (o.resume && !fs::exists(ckpt))
-    throw IoError(ckpt, "", "no checkpoint to resume from (run without --resume)");
-  if (!o.resume && !o.force && !fs::exists(o.output) &&
-      (fs::exists(partial) || fs::exists(ckpt))) {
-    std::string left = fs::exists(partial) ? partial : "";
-    if (fs::exists(ckpt)) left += (left.empty() ? "" : " and ") + ckpt;
-    throw IoError(o.output, "",
-                  fmt::format("an interrupted run of it left {}; continue it with --resume, or "
-                              "start over with --force (which replaces them)",
-                              left));
-  }
-  RunFile out(o.output, o.force, o.resume, std::move(lock));
-  if (!o.resume) {  // starting over: an old checkpoint must not be resumed into the new file
-    std::error_code ec;
-    fs::remove(ckpt, ec);
-  }
   const h5::Group root = out.root();
-
   dem::Engine engine(c.dem);
   engine.set_record_contacts(true);
-  cg::CgAccumulator acc(c.cg);
-  LoopState loop;
   if (o.resume) {
     std::string stored_case;
     const dem::State s = read_checkpoint(ckpt, &stored_case, [&](const h5::Group& g) {
@@ -136,30 +131,18 @@ int run_case_job(const Case& c, const JobOptions& o) {
       loop.next_frame = g.attr_int64("next_frame");
       if (g.exists("peak_overlap")) loop.overlap.peak = g.read_double("peak_overlap");
     });
-    if (const std::string now = format_case(c); stored_case != now) {
-      const std::string changes = case_changes(stored_case, now);
-      throw ConfigError(c.path, 0, "", "",
-                        fmt::format("the case differs from the one the checkpoint {} was made "
-                                    "with: {}",
-                                    ckpt, changes.empty() ? "(formatting only)" : changes),
-                        "resume with the same case and --set values, or start over (--force "
-                        "instead of --resume)");
-    }
+    refuse_changed_case(stored_case, c, ckpt);
     engine.restore_state(s);
   } else {
-    out.write_header(c);
     if (c.dem.settle_speed > 0) loop.overlap.settle = settle(engine, c, o.quiet);
   }
-  write_dem_attributes(root, c, engine);
+  write_dem_attributes(root, c, record_of(engine, c));
   if (loop.overlap.settle) write_settle_attributes(root, c, *loop.overlap.settle);
   out.flush();
 
   Progress progress(Progress::detect_style(o.quiet));
   const double t_end = c.dem.t_end;
   const double dt = engine.dt();
-  loop.overlap.interval = c.cg.windows.length;
-  loop.overlap.peak.resize(
-      static_cast<std::size_t>(std::max(1.0, std::ceil(t_end / loop.overlap.interval - 1e-9))), 0.0);
   progress.begin("dem", c.units.to_user(engine.time(), Dim::time), c.units.to_user(t_end, Dim::time),
                  "", time_unit(c));
   using clock = std::chrono::steady_clock;
@@ -239,6 +222,72 @@ int run_case_job(const Case& c, const JobOptions& o) {
   }
   save(ckpt, c, engine, acc, loop);
   progress.finish();
+  return record_of(engine, c);
+}
+
+}  // namespace
+
+int run_case_job(const Case& c, const JobOptions& o) {
+  const std::string ckpt = checkpoint_path(o.output);
+  // Every output path is checked before the DEM starts, not found wrong after it.
+  check_output_file(o.output, "-o");
+  check_output_file(ckpt, "the checkpoint");
+  if (c.output.frames_interval > 0) {
+    std::string xdmf_path = o.output;
+    if (xdmf_path.ends_with(".h5")) xdmf_path.resize(xdmf_path.size() - 3);
+    check_output_file(xdmf_path + ".xdmf", "the XDMF file beside -o");
+  }
+  check_output_dir(o.report_dir.empty() ? report_dir_for(o.output) : o.report_dir,
+                   o.report_dir.empty() ? "the report folder" : "--report");
+  // One writer per output: locked before anything of an earlier run is read or truncated.
+  OutputLock lock(o.output);
+  namespace fs = std::filesystem;
+  const std::string partial = o.output + ".partial";
+  if (o.resume && !fs::exists(ckpt))
+    throw IoError(ckpt, "", "no checkpoint to resume from (run without --resume)");
+  if (!o.resume && !o.force && !fs::exists(o.output) &&
+      (fs::exists(partial) || fs::exists(ckpt))) {
+    std::string left = fs::exists(partial) ? partial : "";
+    if (fs::exists(ckpt)) left += (left.empty() ? "" : " and ") + ckpt;
+    throw IoError(o.output, "",
+                  fmt::format("an interrupted run of it left {}; continue it with --resume, or "
+                              "start over with --force (which replaces them)",
+                              left));
+  }
+  RunFile out(o.output, o.force, o.resume, std::move(lock));
+  if (!o.resume) {  // starting over: an old checkpoint must not be resumed into the new file
+    std::error_code ec;
+    fs::remove(ckpt, ec);
+  }
+  const h5::Group root = out.root();
+  if (!o.resume) out.write_header(c);
+
+  cg::CgAccumulator acc(c.cg);
+  LoopState loop;
+  loop.overlap.interval = c.cg.windows.length;
+  loop.overlap.peak.resize(static_cast<std::size_t>(
+                               std::max(1.0, std::ceil(c.dem.t_end / loop.overlap.interval - 1e-9))),
+                           0.0);
+  DemRecord rec;
+  if (c.engine == DemEngine::lammps) {
+    lammps::RunOptions lo;
+    lo.ranks = std::max(1, o.ranks);
+    lo.quiet = o.quiet;
+    lo.resume = o.resume;
+    lo.work_dir = lammps::work_dir_for(o.output);
+    lo.checkpoint = ckpt;
+    if (o.resume) {
+      std::string stored_case;
+      read_checkpoint_file(ckpt, &stored_case, [](const h5::Group&) {});
+      refuse_changed_case(stored_case, c, ckpt);
+    }
+    SignalGuard signals;
+    lo.stop = &g_signal;
+    rec = lammps::run_dem(c, lo, acc, loop.overlap);
+    write_dem_attributes(root, c, rec);
+  } else {
+    rec = run_sift_dem(c, o, out, acc, loop);
+  }
 
   const auto& windows = acc.results();
   write_cg_group(root, c.cg, c.units, windows);
@@ -259,7 +308,7 @@ int run_case_job(const Case& c, const JobOptions& o) {
 
   const std::string report = o.report_dir.empty() ? report_dir_for(o.output) : o.report_dir;
   const std::string summary =
-      summary_markdown(c, a, engine, o.output) + overlap_summary(c, loop.overlap, windows);
+      summary_markdown(c, a, rec, o.output) + overlap_summary(c, loop.overlap, windows);
   write_report(report, summary, o.output, o.quiet, o.plots);
   fmt::print(o.out, "{}", summary);
   const bool pass = a.state == FlowState::steady && (a.one_species || (a.comparison && a.comparison->pass));

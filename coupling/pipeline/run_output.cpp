@@ -36,14 +36,14 @@ std::string fmt_pm(double v, double se, const std::string& unit = "") {
 
 }  // namespace
 
-void write_dem_attributes(const h5::Group& root, const Case& c, const dem::Engine& engine) {
+void write_dem_attributes(const h5::Group& root, const Case& c, const DemRecord& dem) {
   const h5::Group g = root.require_group("dem");
   const auto& d = c.dem;
   const Units& u = c.units;
   g.set_attr("n_small", d.n_small);
   g.set_attr("n_large", d.n_large);
-  g.set_attr("n_base", engine.n_base());
-  g.set_attr("dt", u.to_user(engine.dt(), Dim::time));
+  g.set_attr("n_base", dem.n_base);
+  g.set_attr("dt", u.to_user(dem.dt, Dim::time));
   g.set_attr("contact_time", u.to_user(d.contact_time, Dim::time));
   g.set_attr("restitution", d.restitution);
   g.set_attr("friction", d.friction);
@@ -53,10 +53,13 @@ void write_dem_attributes(const h5::Group& root, const Case& c, const dem::Engin
   g.set_attr("seed", static_cast<std::int64_t>(d.seed));
   g.set_attr("size_ratio", d.size_ratio);
   g.set_attr("density", u.si ? u.density : 6.0 / M_PI);
-  const Eigen::Vector3d grav = engine.gravity() * (u.length() / (u.time() * u.time()));
+  const Eigen::Vector3d grav = dem.gravity * (u.length() / (u.time() * u.time()));
   const std::vector<double> gv = {grav.x(), grav.y(), grav.z()};
   g.set_attr("gravity", std::span<const double>(gv));
-  g.set_attr("threads", d.threads);
+  g.set_attr("engine", dem.engine);
+  g.set_attr("engine_version", dem.engine_version);
+  // OpenMP threads of sift's engine, MPI ranks of LAMMPS
+  g.set_attr(dem.engine == "lammps" ? "ranks" : "threads", dem.workers);
 }
 
 void write_fit_group(const h5::Group& root, const Case& c, const Analysis& a) {
@@ -166,16 +169,17 @@ std::string report_dir_for(const std::string& run_file) {
   return p + "_report";
 }
 
-std::string summary_markdown(const Case& c, const Analysis& a, const dem::Engine& engine,
+std::string summary_markdown(const Case& c, const Analysis& a, const DemRecord& dem,
                              const std::string& run_file) {
   const Units& u = c.units;
   const std::string tu = u.si ? " s" : "", vu = u.si ? " m/s" : "", lu = u.si ? " m" : "";
   const double vs = u.scale(Dim::velocity);
   std::string s = fmt::format("# sift run: {}\n\n", c.path);
   s += fmt::format("Run file `{}`; {} flowing + {} base particles, size ratio {}, "
-                   "t_c = {:.4g}{}, {} steps.\n\n",
-                   run_file, engine.n_flow(), engine.n_base(), c.dem.size_ratio,
-                   u.to_user(c.dem.contact_time, Dim::time), tu, engine.step_count());
+                   "t_c = {:.4g}{}, {} steps of {} ({}).\n\n",
+                   run_file, dem.n_flow, dem.n_base, c.dem.size_ratio,
+                   u.to_user(c.dem.contact_time, Dim::time), tu, dem.steps, dem.engine,
+                   dem.engine_version);
   s += fmt::format("Flow: **{}** ({}).", flow_state_name(a.state), a.state_reason);
   if (a.equilibrated >= 0) s += fmt::format(" Equilibrated at t_e = {:.4g}{}.", u.to_user(a.t_e, Dim::time), tu);
   s += "\n\n| quantity | value |\n|---|---|\n";

@@ -135,7 +135,7 @@ TEST_CASE("a --set value is one line and an unknown command is named", "[cli][ho
                   "--set: key 'pde.cells' = 40\\npde.depth = 3: control character \\n in --set");
   const auto r = run_sift("frobnicate");
   require_refused(r, "unknown command 'frobnicate'");
-  CHECK(r.output.find("run, pde, check, cg, sweep") != std::string::npos);
+  CHECK(r.output.find("run, pde, check, cg, crosscheck, sweep") != std::string::npos);
 }
 
 TEST_CASE("interop: a directory given as a dump is named as such", "[cli][hostile][interop]") {

@@ -169,6 +169,25 @@ TEST_CASE("interop: MercuryDPM .data/.fstat frames read back exactly, each conta
   fs::remove_all(dir);
 }
 
+TEST_CASE("interop: the floor wall's forces from the LAMMPS particle dump (v_wall_f*)",
+          "[interop]") {
+  // sift's LAMMPS deck dumps fix wall/gran's per-atom force; each non-zero row is one contact
+  // with the wall z = 0 at the middle of its overlap, as sift's engine lists it.
+  const fs::path dir = scratch("lammps-wall");
+  const Frame f0 = random_frame(14);
+  REQUIRE(std::count_if(f0.contacts.begin(), f0.contacts.end(),
+                        [](const Contact& c) { return c.j == Contact::floor_wall; }) > 0);
+  const std::string atoms = (dir / "atoms.dump").string(), pairs = (dir / "pairs.dump").string();
+  testing::append_lammps_atoms(atoms, f0, 0, true, true);
+  testing::append_lammps_contacts(pairs, f0, 0);
+  const InteropConfig io = lammps_config();
+  const auto got = read_all(*open_lammps(Format::lammps, {atoms}, {pairs}, io), io, g_dir);
+  REQUIRE(got.size() == 1);
+  require_same_frame(got[0], f0, false);
+  require_same_fields(got[0], via_hdf5(f0, dir));
+  fs::remove_all(dir);
+}
+
 TEST_CASE("interop: LAMMPS dump custom + dump local read back, contact points from the radii",
           "[interop]") {
   const fs::path dir = scratch("lammps");

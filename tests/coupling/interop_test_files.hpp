@@ -74,31 +74,43 @@ inline int lammps_type(int species) { return species + 1; }
 
 // LAMMPS `dump custom ... id type x y z vx vy vz omegax omegay omegaz radius` frame (atoms in
 // reverse order, so that ids, not lines, must identify them), with ITEM: TIME if with_time.
+// With wall_columns, the floor wall's force on each atom as sift's LAMMPS deck dumps it
+// (v_wall_fx v_wall_fy v_wall_fz; zero without a wall contact).
 inline void append_lammps_atoms(const std::string& path, const Frame& f, long step,
-                                bool with_time) {
+                                bool with_time, bool wall_columns = false) {
   std::ofstream o(path, std::ios::app);
   if (with_time) o << "ITEM: TIME\n" << g17(f.t) << "\n";
   o << "ITEM: TIMESTEP\n"
     << step << "\nITEM: NUMBER OF ATOMS\n"
     << f.size() << "\nITEM: BOX BOUNDS pp pp fm\n0 " << g17(f.length_x) << "\n0 " << g17(f.length_y)
-    << "\n-1 20\nITEM: ATOMS id type x y z vx vy vz omegax omegay omegaz radius\n";
-  for (std::size_t k = f.size(); k-- > 0;)
+    << "\n-1 20\nITEM: ATOMS id type x y z vx vy vz omegax omegay omegaz radius"
+    << (wall_columns ? " v_wall_fx v_wall_fy v_wall_fz" : "") << "\n";
+  std::vector<Eigen::Vector3d> wall(f.size(), Eigen::Vector3d::Zero());
+  for (const Contact& c : f.contacts)
+    if (c.j == Contact::floor_wall) wall[c.i] = c.force;
+  for (std::size_t k = f.size(); k-- > 0;) {
     o << k + 1 << " " << lammps_type(f.species[k]) << " " << g17(f.position[k]) << " "
-      << g17(f.velocity[k]) << " 0 0 0 " << g17(f.radius[k]) << "\n";
+      << g17(f.velocity[k]) << " 0 0 0 " << g17(f.radius[k]);
+    if (wall_columns) o << " " << g17(wall[k]);
+    o << "\n";
+  }
 }
 
 // LAMMPS `dump local` of property/local patom1 patom2 + pair/local dist force fx fy fz p1 p2 p3
-// p4 p10 p11 p12: each pair once (as LAMMPS's half neighbour list has it). Wall contacts cannot
-// be written (LAMMPS has no local compute for them): the frame must have none.
+// p4 p10 p11 p12: each pair once (as LAMMPS's half neighbour list has it). Wall contacts go to
+// the particle dump (append_lammps_atoms with wall_columns), not here.
 inline void append_lammps_contacts(const std::string& path, const Frame& f, long step) {
+  std::size_t pairs = 0;
+  for (const Contact& c : f.contacts) pairs += c.j != Contact::floor_wall;
   std::ofstream o(path, std::ios::app);
   o << "ITEM: TIMESTEP\n"
     << step << "\nITEM: NUMBER OF ENTRIES\n"
-    << f.contacts.size() << "\nITEM: BOX BOUNDS pp pp fm\n0 " << g17(f.length_x) << "\n0 "
+    << pairs << "\nITEM: BOX BOUNDS pp pp fm\n0 " << g17(f.length_x) << "\n0 "
     << g17(f.length_y)
     << "\n-1 20\nITEM: ENTRIES c_P[1] c_P[2] c_F[1] c_F[2] c_F[3] c_F[4] c_F[5] c_F[6] c_F[7] "
        "c_F[8] c_F[9] c_F[10] c_F[11] c_F[12]\n";
   for (const Contact& c : f.contacts) {
+    if (c.j == Contact::floor_wall) continue;
     const Eigen::Vector3d d = nearest_image(f, f.position[c.i] - f.position[c.j]);
     const NormalSplit s = split_force(f, c);
     const Eigen::Vector3d fn = s.fn * s.n, ft = c.force - fn;

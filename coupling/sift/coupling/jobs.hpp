@@ -17,6 +17,7 @@ struct JobOptions {
   bool resume = false;     // continue from the checkpoint of an interrupted run
   std::string report_dir;  // `sift run`: report folder ("" = OUTPUT stem + "_report")
   bool plots = true;       // `sift run`: draw the report's PNGs (a sweep leaves them to its summary)
+  int ranks = 0;           // `sift run --ranks R`: MPI ranks of LAMMPS (dem.engine = "lammps"); 0 = 1
   std::FILE* out = stdout; // where tables and summaries go
 };
 
@@ -35,6 +36,21 @@ struct SweepOptions {
 // `sift sweep`, on every MPI rank (or alone): 0 all runs complete with passing verdicts, 1 some
 // verdict failed, 3 some run failed or the sweep was interrupted (rerun it to resume).
 int run_sweep_job(const std::string& sweep_file, const SweepOptions& o);
+
+struct CrosscheckOptions {
+  std::string case_path;
+  std::vector<std::string> sets;         // --set, both engines
+  std::vector<std::string> lammps_sets;  // --set-lammps: the LAMMPS side only (a test that the
+                                         // comparison can fail)
+  int seeds = 1;                         // realisations per engine: dem.seed, seed + 1, ...
+  int ranks = 1;                         // MPI ranks of each LAMMPS run
+  std::string output_dir;                // "" = CASE stem + "_crosscheck"
+  bool quiet = false;
+  bool plots = true;
+  std::FILE* out = stdout;
+};
+// `sift crosscheck`: 0 the engines agree, 1 they do not (coupling/crosscheck/comparison.hpp).
+int run_crosscheck_job(const CrosscheckOptions& o);
 
 // Derived quantities `sift check` prints above the resolved case: scale factors, time steps,
 // step count, stiffness, estimated wall time.

@@ -67,10 +67,15 @@ struct LimitParams {
   double max_profile_values = 1e7;   // coarse-graining windows x profile nodes
 };
 
+// Which DEM runs the particles: sift's own engine (dem/), or LAMMPS driven through its input
+// deck and dumps (coupling/lammps/, docs/engines.md). Both feed the same coarse-graining.
+enum class DemEngine { sift, lammps };
+
 struct Case {
   std::string path;            // the case file ("" for a string); relative files resolve from it
   std::string time_step_rule;  // "tc/50" when dem.time_step was given as a rule, else ""
   Units units;
+  DemEngine engine = DemEngine::sift;
   dem::DemParams dem;
   CgParams cg;
   continuum::PdeParams pde;

@@ -12,7 +12,15 @@ namespace sift::coupling {
 
 std::string checkpoint_path(const std::string& run_file_path);
 
-// `extra` lets the caller add its own groups (e.g. coarse-graining accumulators) to the same
+// Any checkpoint: the resolved case text, the caller's groups (`body`), and a "complete" mark,
+// written to a temporary file that is synced and renamed into place.
+void write_checkpoint_file(const std::string& path, const std::string& case_toml,
+                           const std::function<void(const h5::Group&)>& body);
+// Reads one back (IoError if missing or incomplete): the case text, then `body`.
+void read_checkpoint_file(const std::string& path, std::string* case_toml,
+                          const std::function<void(const h5::Group&)>& body);
+
+// sift's engine: the DEM state. `extra` lets the caller add its own groups (e.g. coarse-graining accumulators) to the same
 // file before it is renamed into place. A write that fails (h5::WriteError, e.g. a full disk)
 // removes the temporary file and leaves the previous checkpoint as it was.
 void write_checkpoint(const std::string& path, const dem::State& s, const std::string& case_toml,

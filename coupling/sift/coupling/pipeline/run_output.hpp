@@ -5,17 +5,17 @@
 
 #include "sift/coupling/case/case.hpp"
 #include "sift/coupling/pipeline/analysis.hpp"
-#include "sift/dem/engine.hpp"
+#include "sift/coupling/pipeline/dem_record.hpp"
 #include "sift/h5/h5.hpp"
 
 namespace sift::coupling {
 
-void write_dem_attributes(const h5::Group& root, const Case& c, const dem::Engine& engine);
+void write_dem_attributes(const h5::Group& root, const Case& c, const DemRecord& dem);
 void write_fit_group(const h5::Group& root, const Case& c, const Analysis& a);
 void write_compare_group(const h5::Group& root, const Case& c, const Analysis& a);
 
 std::string report_dir_for(const std::string& run_file);  // OUT.h5 -> OUT_report
-std::string summary_markdown(const Case& c, const Analysis& a, const dem::Engine& engine,
+std::string summary_markdown(const Case& c, const Analysis& a, const DemRecord& dem,
                              const std::string& run_file);
 // Writes summary.md and, with `plots`, runs scripts/plot_report.py (Debian python3 with
 // matplotlib and h5py) for the PNG plots; without them, says how to get the plots and carries on.

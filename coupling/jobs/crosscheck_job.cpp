@@ -1,0 +1,117 @@
+// `sift crosscheck CASE`: the case on sift's engine and on LAMMPS, --seeds N realisations each,
+// then the statistics compared (coupling/crosscheck/comparison.hpp) into DIR/summary.md, a
+// table on stdout and plots; exit 0 when the engines agree, 1 when they do not.
+#include <fmt/core.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "sift/coupling/case/case_reader.hpp"
+#include "sift/coupling/crosscheck/run_summary.hpp"
+#include "sift/coupling/io/plot_script.hpp"
+#include "sift/coupling/jobs.hpp"
+#include "sift/error.hpp"
+#include "sift/h5/h5.hpp"
+
+namespace sift::coupling {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct FileCloser {
+  void operator()(std::FILE* f) const { if (f) std::fclose(f); }
+};
+
+// A run of the crosscheck's folder is reused when complete and made from the same case (a
+// crosscheck started again continues where it stopped); one from another case is refused.
+bool reusable(const std::string& path, const Case& c) {
+  if (!fs::exists(path)) return false;
+  std::string stored;
+  {
+    h5::File f(path, h5::File::Mode::read_only);
+    stored = f.root().attr_string("case_toml");
+  }
+  if (stored != format_case(c))
+    throw IoError(path, "", "a run of another case (the case or --set changed): remove it or use "
+                            "another -o");
+  return true;
+}
+
+}  // namespace
+
+int run_crosscheck_job(const CrosscheckOptions& o) {
+  if (o.seeds < 1) throw ConfigError("--seeds", 0, "--seeds", std::to_string(o.seeds), "no runs", ">= 1");
+  const std::string dir = o.output_dir.empty()
+                              ? fs::path(o.case_path).stem().string() + "_crosscheck"
+                              : o.output_dir;
+  fs::create_directories(dir);
+  // Every run's case is read (and refused, exit 2) before any run starts.
+  struct Planned {
+    std::string engine, path;
+    Case c;
+  };
+  std::vector<Planned> plan;
+  const Case base = read_case(o.case_path, o.sets);
+  for (int k = 0; k < o.seeds; ++k) {
+    const auto seed = base.dem.seed + static_cast<std::uint64_t>(k);
+    for (const char* engine : {"sift", "lammps"}) {
+      std::vector<std::string> sets = o.sets;
+      sets.push_back(fmt::format("dem.seed={}", seed));
+      sets.push_back(fmt::format("dem.engine=\"{}\"", engine));
+      if (std::string(engine) == "lammps")
+        sets.insert(sets.end(), o.lammps_sets.begin(), o.lammps_sets.end());
+      // A LAMMPS side changed on purpose is another run than the plain one: both can share a
+      // folder (and the sift runs).
+      const bool changed = std::string(engine) == "lammps" && !o.lammps_sets.empty();
+      plan.push_back({engine,
+                      fmt::format("{}/{}-seed-{}{}.h5", dir, engine, seed, changed ? "-changed" : ""),
+                      read_case(o.case_path, sets)});
+    }
+  }
+  std::vector<crosscheck::RunSummary> sift_runs, lammps_runs;
+  std::vector<std::string> files;
+  for (const Planned& p : plan) {
+    if (!reusable(p.path, p.c)) {
+      if (!o.quiet) fmt::print(stderr, "crosscheck: {} (engine {}, seed {})\n", p.path, p.engine, p.c.dem.seed);
+      const std::string log = p.path.substr(0, p.path.size() - 3) + ".log";
+      std::unique_ptr<std::FILE, FileCloser> out(std::fopen(log.c_str(), "w"));
+      if (!out) throw IoError(log, "", "cannot write");
+      JobOptions jo;
+      jo.output = p.path;
+      jo.force = true;  // a .partial of an interrupted attempt is started over
+      jo.quiet = o.quiet;
+      jo.plots = false;
+      jo.ranks = p.engine == "lammps" ? o.ranks : 0;
+      jo.out = out.get();
+      run_case_job(p.c, jo);  // a failed verdict is a result here, not a failure
+    }
+    (p.engine == "sift" ? sift_runs : lammps_runs).push_back(crosscheck::read_run_summary(p.path));
+    files.push_back(p.path);
+  }
+  const auto verdict =
+      crosscheck::compare(crosscheck::combine(sift_runs), crosscheck::combine(lammps_runs));
+  std::string md = fmt::format("# sift crosscheck: {}\n\n{} seed(s) per engine, from seed {}; "
+                               "runs in {}/.\n\n",
+                               o.case_path, o.seeds, base.dem.seed, dir);
+  if (!o.lammps_sets.empty()) {
+    md += "LAMMPS side changed on purpose:";
+    for (const auto& s : o.lammps_sets) md += " `" + s + "`";
+    md += "\n\n";
+  }
+  md += crosscheck::markdown(verdict, "sift", "lammps");
+  {
+    std::FILE* f = std::fopen((dir + "/summary.md").c_str(), "w");
+    if (!f) throw IoError(dir + "/summary.md", "", "cannot write");
+    std::fputs(md.c_str(), f);
+    std::fclose(f);
+  }
+  std::vector<std::string> args = {dir};
+  args.insert(args.end(), files.begin(), files.end());
+  if (o.plots) run_plot_script("plot_crosscheck.py", args, o.quiet);
+  fmt::print(o.out, "{}", md);
+  return verdict.agree ? 0 : 1;
+}
+
+}  // namespace sift::coupling

@@ -1,0 +1,132 @@
+#include "sift/coupling/lammps/lammps_process.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <thread>
+#include <chrono>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+extern char** environ;
+
+namespace sift::coupling::lammps {
+
+namespace {
+
+std::optional<std::string> on_path(const std::string& name) {
+  if (name.find('/') != std::string::npos)
+    return ::access(name.c_str(), X_OK) == 0 ? std::optional<std::string>(name) : std::nullopt;
+  const char* path = std::getenv("PATH");
+  std::istringstream dirs(path ? path : "/usr/bin:/bin");
+  std::string dir;
+  while (std::getline(dirs, dir, ':')) {
+    const std::string f = (dir.empty() ? "." : dir) + "/" + name;
+    if (::access(f.c_str(), X_OK) == 0 && !std::filesystem::is_directory(f)) return f;
+  }
+  return std::nullopt;
+}
+
+std::vector<std::string> words(const std::string& s) {
+  std::istringstream in(s);
+  std::vector<std::string> out;
+  for (std::string w; in >> w;) out.push_back(w);
+  return out;
+}
+
+}  // namespace
+
+std::optional<std::string> find_lmp() {
+  if (const char* e = std::getenv("SIFT_LMP"); e && *e) return on_path(e);
+  return on_path("lmp");
+}
+
+std::vector<std::string> lmp_command(const std::string& lmp, int ranks, const std::string& deck,
+                                     const std::string& log) {
+  std::vector<std::string> argv;
+  if (ranks > 1) {
+    const char* launcher = std::getenv("SIFT_LAMMPS_LAUNCHER");
+    if (launcher && *launcher) argv = words(launcher);
+    else if (std::getenv("SLURM_JOB_ID")) argv = {"srun"};
+    else argv = {"mpirun"};
+    argv.push_back("-n");
+    argv.push_back(std::to_string(ranks));
+  }
+  argv.insert(argv.end(), {lmp, "-in", deck, "-log", log, "-screen", "none", "-nocite"});
+  return argv;
+}
+
+std::string version_from_log(const std::string& log) {
+  std::ifstream in(log);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("LAMMPS (", 0) == 0) return line;
+  return "";
+}
+
+std::string error_from_log(const std::string& log) {
+  std::ifstream in(log);
+  std::deque<std::string> tail;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("ERROR", 0) == 0) {
+      std::string next;
+      std::getline(in, next);
+      return next.empty() ? line : line + " (" + next + ")";
+    }
+    tail.push_back(line);
+    if (tail.size() > 3) tail.pop_front();
+  }
+  std::string out;
+  for (const auto& l : tail) out += (out.empty() ? "" : " / ") + l;
+  return out.empty() ? "(no LAMMPS log)" : out;
+}
+
+int run_process(const std::vector<std::string>& argv, const std::string& dir,
+                const std::string& output, const std::atomic<int>* stop) {
+  const auto exe = on_path(argv.at(0));
+  if (!exe) throw std::runtime_error("cannot find " + argv[0] + " on PATH");
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, output.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+  // The child works in `dir`: restart and dump names in the deck are relative to it.
+  const std::string cd_script = "cd \"$0\" && exec \"$@\"";
+  std::vector<std::string> full = {"/bin/sh", "-c", cd_script, dir, *exe};
+  full.insert(full.end(), argv.begin() + 1, argv.end());
+  std::vector<char*> args;
+  for (auto& a : full) args.push_back(a.data());
+  args.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, "/bin/sh", &fa, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) throw std::runtime_error(std::string("cannot start /bin/sh: ") + std::strerror(rc));
+  // Polled, not blocking: a stop request (SIGINT/SIGTERM to sift) is passed on to the child.
+  int status = 0;
+  bool killed = false;
+  for (;;) {
+    const pid_t r = ::waitpid(pid, &status, WNOHANG);
+    if (r == pid) break;
+    if (r < 0 && errno != EINTR)
+      throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+    if (stop && *stop && !killed) {
+      ::kill(pid, SIGTERM);
+      killed = true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return 255;
+}
+
+}  // namespace sift::coupling::lammps
