@@ -12,6 +12,7 @@
 #include "sift/coupling/interop/interop_job.hpp"
 #include "sift/coupling/jobs.hpp"
 #include "sift/error.hpp"
+#include "sift/coupling/lammps/lammps_dem.hpp"
 #include "sift/version.hpp"
 
 namespace {
@@ -155,6 +156,8 @@ int main(int argc, char** argv) {
         return exit_usage;
       }
       const auto c = coupling::read_case(check_o.case_path, check_o.sets);
+      // Where the case runs: a LAMMPS case needs lmp here (run and crosscheck ask the same).
+      if (c.engine == coupling::DemEngine::lammps) coupling::lammps::require_lmp();
       fmt::print("# {}: valid\n{}\n{}", check_o.case_path, coupling::case_summary(c),
                  coupling::format_case(c));
       return exit_ok;

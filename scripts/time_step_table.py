@@ -14,15 +14,15 @@ import numpy as np
 
 def read(path):
     with h5py.File(path, "r") as f:
-        fit, cg = f["fit"], f["cg"]
+        fit, cg = f["fit"], f["cg"] if "cg" in f else None
         s = fit["steady"].attrs if "steady" in fit else {}
         r = {k: (float(s[k]), float(s[k + "_se"])) for k in ("u_mean", "B", "B_kin") if k in s}
         for k in ("q_eq9", "q_wrel", "q_com"):
             r[k] = (float(fit.attrs[k]), float(fit.attrs[k + "_se"]))
-        k = int(np.nonzero(np.asarray(cg["steady"]) > 0.5)[0][-1])
-        r["z"] = np.asarray(cg["z"])
-        r["phi_l"] = np.asarray(cg["phi_l"][k])
-        r["phi"] = np.asarray(cg["phi"][k])
+        if cg is not None:  # the stored references in docs/data keep /fit, not /cg
+            k = int(np.nonzero(np.asarray(cg["steady"]) > 0.5)[0][-1])
+            r["phi_l"] = np.asarray(cg["phi_l"][k])
+            r["phi"] = np.asarray(cg["phi"][k])
         d = np.asarray(fit["com_l"]) - np.asarray(fit["com_s"])
         r["seg_end"] = (float(d[-1]), float(np.hypot(fit["com_l_se"][-1], fit["com_s_se"][-1])))
         r["dt"] = float(f["dem"].attrs["dt"])
@@ -60,8 +60,10 @@ def main(argv):
     for label, runs in groups.items():
         table[label] = {k: combine([r[k] for r in runs if k in r]) for k in keys}
     rz = groups[ref][0]
-    phi_ref = np.mean([r["phi_l"] for r in groups[ref]], axis=0)
-    inside = rz["phi"] > 0.3
+    has_phi = all("phi_l" in r for runs in groups.values() for r in runs)
+    if has_phi:
+        phi_ref = np.mean([r["phi_l"] for r in groups[ref]], axis=0)
+        inside = rz["phi"] > 0.3
     print("| dt | runs | " + " | ".join(keys) + " | L1(phi_l - ref) |")
     print("|---" * (len(keys) + 3) + "|")
     for label, runs in groups.items():
@@ -74,9 +76,11 @@ def main(argv):
                 z = (v - rv) / np.hypot(e, re) if np.hypot(e, re) > 0 else np.nan
                 cell += f" ({z:+.1f}σ)"
             cells.append(cell)
-        phi = np.mean([r["phi_l"] for r in runs], axis=0)
-        l1 = np.mean(np.abs(phi - phi_ref)[inside])
-        print(f"| {label} | {len(runs)} | " + " | ".join(cells) + f" | {l1:.4f} |")
+        l1 = "–"
+        if has_phi:
+            phi = np.mean([r["phi_l"] for r in runs], axis=0)
+            l1 = f"{np.mean(np.abs(phi - phi_ref)[inside]):.4f}"
+        print(f"| {label} | {len(runs)} | " + " | ".join(cells) + f" | {l1} |")
 
 
 if __name__ == "__main__":

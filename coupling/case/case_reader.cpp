@@ -14,7 +14,6 @@
 #include "sift/coupling/case/case_schema.hpp"
 #include "sift/dem/scene/chute_scene.hpp"
 #include "sift/coupling/case/profile_file.hpp"
-#include "sift/coupling/lammps/lammps_process.hpp"
 #include "sift/error.hpp"
 
 namespace sift::coupling {
@@ -316,9 +315,10 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where) {
       check.fail("cg.sample_interval",
                  fmt::format("{:.6g} time steps, not a whole number: LAMMPS dumps every N steps", n),
                  "a multiple of dem.time_step " + with);
-    if (!lammps::find_lmp())
-      check.fail("dem.engine", "LAMMPS's lmp is not on PATH (nor named by $SIFT_LMP)",
-                 "install Debian's lammps (scripts/install-deps --with-lammps), or \"sift\"");
+    // LAMMPS's linear_history divides by k_t when a contact slides.
+    if (!(d.tangential_stiffness_ratio > 0))
+      check.fail("dem.tangential_stiffness_ratio", "no tangential spring " + with,
+                 "> 0 " + with);
   }
 
   auto& p = c.pde;

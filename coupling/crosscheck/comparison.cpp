@@ -40,7 +40,7 @@ double at(const Series& s, const std::vector<double>& v, double x) {
   if (s.x.empty() || x < s.x.front() || x > s.x.back()) return NAN;
   const auto it = std::lower_bound(s.x.begin(), s.x.end(), x);
   const std::size_t k = static_cast<std::size_t>(it - s.x.begin());
-  if (k == 0) return v[0];
+  if (k == 0 || s.x[k] == x) return v[k];  // on a node: its value (a NaN neighbour must not leak)
   const double w = (x - s.x[k - 1]) / (s.x[k] - s.x[k - 1]);
   return (1 - w) * v[k - 1] + w * v[k];
 }
@@ -53,10 +53,27 @@ double t_quantile(int dof) {
   double q = table[0][1];  // the row at or below dof: never less cautious than t itself
   for (const auto& row : table)
     if (row[0] <= dof) q = row[1];
-  return dof > 120 ? 3.0 : q;
+  return q;
+}
+
+// Whether the point of s nearest to x is inside the flow.
+bool inside_at(const Series& s, double x) {
+  if (s.x.empty() || s.inside.size() != s.x.size()) return true;
+  const auto it = std::lower_bound(s.x.begin(), s.x.end(), x);
+  std::size_t k = static_cast<std::size_t>(it - s.x.begin());
+  if (k == s.x.size() || (k > 0 && x - s.x[k - 1] < s.x[k] - x)) --k;
+  return s.inside[k];
+}
+
+// Welch-Satterthwaite degrees of freedom of err_a^2 + err_b^2 (each from n - 1).
+double welch_dof(double ea, int na, double eb, int nb) {
+  const double a = ea * ea, b = eb * eb;
+  return (a + b) * (a + b) / (a * a / (na - 1) + b * b / (nb - 1));
 }
 
 }  // namespace
+
+double t_bound(double dof) { return t_quantile(static_cast<int>(std::floor(std::max(1.0, dof)))); }
 
 double scalar_bound(int n_a, int n_b) {
   if (n_a < 2 || n_b < 2) return scalar_z_max;
@@ -74,15 +91,21 @@ SideSummary combine(const std::vector<RunSummary>& runs) {
   SideSummary out;
   out.runs = static_cast<int>(runs.size());
   if (runs.empty()) return out;
-  for (const auto& [name, first] : runs.front().scalars) {
+  std::map<std::string, bool> names;  // every scalar any run has, and whether it is a fit residual
+  for (const auto& r : runs)
+    for (const auto& [name, m] : r.scalars)
+      names[name] = names[name] || (r.spread_only.count(name) && r.spread_only.at(name));
+  for (const auto& [name, fit] : names) {
     std::vector<Measured> m;
     for (const auto& r : runs)
       if (auto it = r.scalars.find(name); it != r.scalars.end() && std::isfinite(it->second.value))
         m.push_back(it->second);
-    if (m.empty()) continue;
-    const bool fit = runs.front().spread_only.count(name) && runs.front().spread_only.at(name);
-    out.scalars[name] = fit ? spread_only(m) : combine_values(m);
     out.spread_only[name] = fit;
+    if (m.empty()) {
+      out.scalars[name] = {NAN, NAN, 0};  // no run has it (e.g. every one still accelerating)
+      continue;
+    }
+    out.scalars[name] = fit ? spread_only(m) : combine_values(m);
   }
   for (const auto& [name, first] : runs.front().series) {
     Series s = first;
@@ -94,9 +117,10 @@ SideSummary combine(const std::vector<RunSummary>& runs) {
         const auto it = r.series.find(name);
         if (it == r.series.end()) continue;
         const Series& q = it->second;
+        // A missing error stays missing: the seed spread (or nothing) must stand in for it.
         const double v = at(q, q.value, s.x[p]), e = at(q, q.se, s.x[p]);
-        if (std::isfinite(v)) m.push_back({v, std::isfinite(e) ? e : 0.0});
-        if (p < q.inside.size()) inside = inside && q.inside[p];
+        if (std::isfinite(v)) m.push_back({v, e});
+        inside = inside && inside_at(q, s.x[p]);
       }
       const Measured c = m.empty() ? Measured{NAN, NAN, 0} : combine_values(m);
       s.n = std::max(s.n, c.n);
@@ -111,17 +135,27 @@ SideSummary combine(const std::vector<RunSummary>& runs) {
 
 Verdict compare(const SideSummary& a, const SideSummary& b) {
   Verdict v;
-  for (const auto& [name, ma] : a.scalars) {
-    const auto it = b.scalars.find(name);
-    if (it == b.scalars.end()) continue;
-    const Measured& mb = it->second;
+  std::map<std::string, bool> names;
+  for (const auto* side : {&a, &b})
+    for (const auto& [name, m] : side->scalars) names[name] = true;
+  int judged = 0;
+  for (const auto& [name, unused] : names) {
+    const Measured none{NAN, NAN, 0};
+    const Measured& ma = a.scalars.count(name) ? a.scalars.at(name) : none;
+    const Measured& mb = b.scalars.count(name) ? b.scalars.at(name) : none;
     Row r{name};
     r.a = ma.value, r.a_se = ma.se, r.b = mb.value, r.b_se = mb.se;
+    // Measured on one side only (no run of the other reached a steady fit): reported, not
+    // judged; a few seeds of a flow near a threshold reach it by chance, and an arrested or
+    // faster flow on one engine shows in the profiles, which are always compared.
     const double err = std::hypot(ma.se, mb.se);
-    r.judged = std::isfinite(err) && err > 0.0;
+    r.judged = std::isfinite(ma.value) && std::isfinite(mb.value) && std::isfinite(err) && err > 0.0;
     r.z = r.judged ? (ma.value - mb.value) / err : NAN;
-    r.bound = scalar_bound(ma.n, mb.n);
+    r.bound = ma.n >= 2 && mb.n >= 2 && std::isfinite(err) && err > 0.0
+                  ? t_bound(welch_dof(ma.se, ma.n, mb.se, mb.n))
+                  : scalar_z_max;
     r.agree = !r.judged || std::fabs(r.z) <= r.bound;
+    judged += r.judged;
     v.agree = v.agree && r.agree;
     v.rows.push_back(r);
   }
@@ -145,9 +179,11 @@ Verdict compare(const SideSummary& a, const SideSummary& b) {
     r.z = r.judged ? std::sqrt(z2 / r.points) : NAN;
     r.bound = profile_bound(sa.n, sb.n);
     r.agree = !r.judged || r.z <= r.bound;
+    judged += r.judged;
     v.agree = v.agree && r.agree;
     v.rows.push_back(r);
   }
+  if (judged == 0) v.agree = false;  // nothing compared is no agreement
   return v;
 }
 
@@ -169,7 +205,8 @@ std::string markdown(const Verdict& v, const std::string& name_a, const std::str
                    "histories at rms z ≤ {} over the points inside the flow, both bounds widened "
                    "to Student's t when the errors come from few seeds (N ≥ 2 on both sides). "
                    "Fit residuals (q_com, q_pde_fit) are judged from the seed spread only "
-                   "(N ≥ 2).\n\nVerdict: **{}**\n",
+                   "(N ≥ 2); a quantity measured on one side only is reported, not judged.\n\n"
+                   "Verdict: **{}**\n",
                    scalar_z_max, profile_rms_z_max, v.agree ? "agree" : "disagree");
   return s;
 }

@@ -11,6 +11,7 @@
 #include "sift/coupling/crosscheck/run_summary.hpp"
 #include "sift/coupling/io/plot_script.hpp"
 #include "sift/coupling/jobs.hpp"
+#include "sift/coupling/lammps/lammps_dem.hpp"
 #include "sift/error.hpp"
 #include "sift/h5/h5.hpp"
 
@@ -54,6 +55,7 @@ int run_crosscheck_job(const CrosscheckOptions& o) {
   };
   std::vector<Planned> plan;
   const Case base = read_case(o.case_path, o.sets);
+  lammps::require_lmp();
   for (int k = 0; k < o.seeds; ++k) {
     const auto seed = base.dem.seed + static_cast<std::uint64_t>(k);
     for (const char* engine : {"sift", "lammps"}) {

@@ -136,6 +136,7 @@ DemRecord run_sift_dem(const Case& c, const JobOptions& o, RunFile& out, cg::CgA
   } else {
     if (c.dem.settle_speed > 0) loop.overlap.settle = settle(engine, c, o.quiet);
   }
+  const long long first_step = engine.step_count();
   write_dem_attributes(root, c, record_of(engine, c));
   if (loop.overlap.settle) write_settle_attributes(root, c, *loop.overlap.settle);
   out.flush();
@@ -222,7 +223,9 @@ DemRecord run_sift_dem(const Case& c, const JobOptions& o, RunFile& out, cg::CgA
   }
   save(ckpt, c, engine, acc, loop);
   progress.finish();
-  return record_of(engine, c);
+  DemRecord rec = record_of(engine, c);
+  rec.first_step = first_step;
+  return rec;
 }
 
 }  // namespace
@@ -269,6 +272,7 @@ int run_case_job(const Case& c, const JobOptions& o) {
                                std::max(1.0, std::ceil(c.dem.t_end / loop.overlap.interval - 1e-9))),
                            0.0);
   DemRecord rec;
+  const auto dem_start = std::chrono::steady_clock::now();
   if (c.engine == DemEngine::lammps) {
     lammps::RunOptions lo;
     lo.ranks = std::max(1, o.ranks);
@@ -287,6 +291,15 @@ int run_case_job(const Case& c, const JobOptions& o) {
     write_dem_attributes(root, c, rec);
   } else {
     rec = run_sift_dem(c, o, out, acc, loop);
+  }
+  {
+    // The DEM's wall time with its on-the-fly coarse-graining (of this process's part of the
+    // run: a resumed run counts from the resume), and its rate over all particles.
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - dem_start).count();
+    const h5::Group g = root.require_group("dem");
+    g.set_attr("wall_s", wall);
+    g.set_attr("particle_steps_per_s", static_cast<double>(rec.n_flow + rec.n_base) *
+                                           static_cast<double>(rec.steps - rec.first_step) / wall);
   }
 
   const auto& windows = acc.results();

@@ -1,6 +1,8 @@
 #include "sift/coupling/lammps/lammps_dem.hpp"
 
+#include <fcntl.h>
 #include <fmt/core.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -66,6 +68,14 @@ void write_file(const fs::path& path, const std::string& text) {
   if (!out) throw IoError(path.string(), "", "cannot write (disk full?)");
 }
 
+void sync_file(const fs::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw IoError(path.string(), "", "LAMMPS wrote no restart file");
+  const int rc = ::fsync(fd);
+  ::close(fd);
+  if (rc != 0) throw h5::WriteError(path.string(), "", "cannot sync the restart file to disk");
+}
+
 struct Progressed {
   long long step = 0;
   std::string restart;  // file name inside the work folder ("" = start from the data file)
@@ -119,6 +129,14 @@ std::string require_lmp() {
 DemRecord run_dem(const Case& c, const RunOptions& o, cg::CgAccumulator& acc,
                   OverlapRecord& overlap) {
   const std::string lmp = require_lmp();
+  if (o.ranks > 1) {
+    const std::string launcher = lmp_command(lmp, o.ranks, "", "").front();
+    if (!find_on_path(launcher))
+      throw ConfigError("--ranks", 0, "--ranks", std::to_string(o.ranks),
+                        fmt::format("the MPI launcher {} is not on PATH", launcher),
+                        "Debian's openmpi-bin (scripts/install-deps), $SIFT_LAMMPS_LAUNCHER, or "
+                        "--ranks 1");
+  }
   const dem::DemParams& p = c.dem;
   dem::Rng rng(p.seed);
   const dem::Scene scene = dem::make_chute_scene(p, rng);  // as dem::Engine(params) builds it
@@ -141,6 +159,7 @@ DemRecord run_dem(const Case& c, const RunOptions& o, cg::CgAccumulator& acc,
     write_data_file(data, scene, p);
     data.close();
     if (!data) throw IoError((dir / "scene.data").string(), "", "cannot write (disk full?)");
+    save(o, c, at, acc, overlap);  // so that an interrupt in the first segment can be resumed
   }
   const std::string time_unit = c.units.si ? " s" : "";
   Progress progress(Progress::detect_style(o.quiet));
@@ -151,6 +170,7 @@ DemRecord run_dem(const Case& c, const RunOptions& o, cg::CgAccumulator& acc,
   rec.dt = dt;
   rec.gravity = scene.gravity;
   rec.workers = o.ranks;
+  rec.first_step = at.step;
   for (int s : scene.species) (s == dem::base ? rec.n_base : rec.n_flow)++;
 
   Frame frame;
@@ -167,9 +187,12 @@ DemRecord run_dem(const Case& c, const RunOptions& o, cg::CgAccumulator& acc,
       // Two restart files in turn: the one the checkpoint names is never the one being written.
       s.restart_out = at.restart == "state.a.restart" ? "state.b.restart" : "state.a.restart";
       write_file(dir / "segment.in", input_deck(p, scene, s));
-      const std::string log = (dir / "log.lammps").string();
-      const int rc = run_process(lmp_command(lmp, o.ranks, "segment.in", log), dir.string(),
-                                 (dir / "lmp.out").string(), o.stop);
+      const std::string log = (dir / "log.lammps").string(), out = (dir / "lmp.out").string();
+      // A message must never quote the previous segment's log.
+      fs::remove(log);
+      fs::remove(out);
+      const int rc = run_process(lmp_command(lmp, o.ranks, "segment.in", log), dir.string(), out,
+                                 o.stop);
       if (rec.engine_version.empty()) rec.engine_version = version_from_log(log);
       const double t_at = c.units.to_user(at.step * dt, Dim::time);
       if (o.stop && *o.stop) {
@@ -183,10 +206,15 @@ DemRecord run_dem(const Case& c, const RunOptions& o, cg::CgAccumulator& acc,
       if (rc != 0)
         throw SimulationError(at.step * dt, at.step, -1,
                               fmt::format("LAMMPS failed (exit status {}) in the segment from "
-                                          "step {}: {}; its log: {}",
-                                          rc, at.step, error_from_log(log), log));
+                                          "step {}: {}; its log: {}, its output: {}",
+                                          rc, at.step,
+                                          fs::exists(log) ? error_from_log(log)
+                                                          : "no log (" + error_from_log(out) + ")",
+                                          log, out));
       // The segment's frames, each once (a frame at the segment's first step is the previous
       // segment's last one).
+      // Our own deck wrote these dumps: a bad one is a failed run (exit 3), not bad input.
+      try {
       const auto source = interop::open_lammps(interop::Format::lammps,
                                                {(dir / s.atoms_dump).string()},
                                                {(dir / s.pairs_dump).string()}, io);
@@ -199,7 +227,7 @@ DemRecord run_dem(const Case& c, const RunOptions& o, cg::CgAccumulator& acc,
         const double worst = frame_overlap(frame);
         double& peak = overlap.peak[overlap.bin(frame.t)];
         peak = std::max(peak, worst);
-        if (worst > blow_up)
+        if (!(worst <= blow_up))  // NaN too
           throw SimulationError(frame.t, step, -1,
                                 fmt::format("overlap {:.3g}% of the smaller diameter in LAMMPS's "
                                             "frame: a blow-up, not a soft contact (is "
@@ -207,8 +235,13 @@ DemRecord run_dem(const Case& c, const RunOptions& o, cg::CgAccumulator& acc,
                                             100 * worst));
         if (acc.wants(frame.t)) acc.add(frame);
       }
+      } catch (const ConfigError& e) {
+        throw SimulationError(at.step * dt, at.step, -1,
+                              std::string("LAMMPS's dumps cannot be read: ") + e.what());
+      }
       fs::remove(dir / s.atoms_dump);
       fs::remove(dir / s.pairs_dump);
+      sync_file(dir / s.restart_out);  // on disk before the checkpoint names it
       const std::string old = at.restart;
       at = Progressed{next, s.restart_out};
       save(o, c, at, acc, overlap);

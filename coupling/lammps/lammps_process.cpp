@@ -23,7 +23,9 @@ namespace sift::coupling::lammps {
 
 namespace {
 
-std::optional<std::string> on_path(const std::string& name) {
+}  // namespace
+
+std::optional<std::string> find_on_path(const std::string& name) {
   if (name.find('/') != std::string::npos)
     return ::access(name.c_str(), X_OK) == 0 ? std::optional<std::string>(name) : std::nullopt;
   const char* path = std::getenv("PATH");
@@ -36,6 +38,8 @@ std::optional<std::string> on_path(const std::string& name) {
   return std::nullopt;
 }
 
+namespace {
+
 std::vector<std::string> words(const std::string& s) {
   std::istringstream in(s);
   std::vector<std::string> out;
@@ -46,8 +50,8 @@ std::vector<std::string> words(const std::string& s) {
 }  // namespace
 
 std::optional<std::string> find_lmp() {
-  if (const char* e = std::getenv("SIFT_LMP"); e && *e) return on_path(e);
-  return on_path("lmp");
+  if (const char* e = std::getenv("SIFT_LMP"); e && *e) return find_on_path(e);
+  return find_on_path("lmp");
 }
 
 std::vector<std::string> lmp_command(const std::string& lmp, int ranks, const std::string& deck,
@@ -61,7 +65,8 @@ std::vector<std::string> lmp_command(const std::string& lmp, int ranks, const st
     argv.push_back("-n");
     argv.push_back(std::to_string(ranks));
   }
-  argv.insert(argv.end(), {lmp, "-in", deck, "-log", log, "-screen", "none", "-nocite"});
+  // The screen output goes to the caller's file (every rank's errors, not only rank 0's log).
+  argv.insert(argv.end(), {lmp, "-in", deck, "-log", log, "-nocite"});
   return argv;
 }
 
@@ -91,7 +96,7 @@ std::string error_from_log(const std::string& log) {
 
 int run_process(const std::vector<std::string>& argv, const std::string& dir,
                 const std::string& output, const std::atomic<int>* stop) {
-  const auto exe = on_path(argv.at(0));
+  const auto exe = find_on_path(argv.at(0));
   if (!exe) throw std::runtime_error("cannot find " + argv[0] + " on PATH");
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
@@ -106,21 +111,30 @@ int run_process(const std::vector<std::string>& argv, const std::string& dir,
   std::vector<char*> args;
   for (auto& a : full) args.push_back(a.data());
   args.push_back(nullptr);
+  // Its own process group: a stop is sent to LAMMPS and its launcher alike, never to sift.
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attr, 0);
   pid_t pid = 0;
-  const int rc = posix_spawn(&pid, "/bin/sh", &fa, nullptr, args.data(), environ);
+  const int rc = posix_spawn(&pid, "/bin/sh", &fa, &attr, args.data(), environ);
   posix_spawn_file_actions_destroy(&fa);
+  posix_spawnattr_destroy(&attr);
   if (rc != 0) throw std::runtime_error(std::string("cannot start /bin/sh: ") + std::strerror(rc));
   // Polled, not blocking: a stop request (SIGINT/SIGTERM to sift) is passed on to the child.
+  // SIGTERM first, SIGKILL if it is still there 20 s later.
   int status = 0;
-  bool killed = false;
+  int waited_after_stop = -1;  // polls since the SIGTERM
   for (;;) {
     const pid_t r = ::waitpid(pid, &status, WNOHANG);
     if (r == pid) break;
     if (r < 0 && errno != EINTR)
       throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
-    if (stop && *stop && !killed) {
-      ::kill(pid, SIGTERM);
-      killed = true;
+    if (stop && *stop && waited_after_stop < 0) {
+      ::kill(-pid, SIGTERM);
+      waited_after_stop = 0;
+    } else if (waited_after_stop >= 0 && ++waited_after_stop == 1000) {
+      ::kill(-pid, SIGKILL);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }

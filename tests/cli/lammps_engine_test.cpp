@@ -1,5 +1,7 @@
 // dem.engine = "lammps": what LAMMPS cannot do is refused by `sift check` (and so by `sift run`)
-// with exit 2 naming the key, before anything starts; --ranks belongs to the LAMMPS engine.
+// with exit 2 naming the key, before anything starts; a missing lmp is named by check (the case
+// file itself stays readable where there is none, e.g. by `sift cg RUN.h5`); --ranks belongs
+// to the LAMMPS engine.
 #include <catch2/catch.hpp>
 
 #include <string>
@@ -23,6 +25,7 @@ TEST_CASE("lammps engine: unsupported settings are refused naming the key", "[cl
       {"--set dem.settle_speed=0.5", "dem.settle_speed"},
       {"--set output.frames_interval=1.0", "output.frames_interval"},
       {"--set cg.sample_interval=0.1001", "cg.sample_interval"},  // 250.25 time steps
+      {"--set dem.tangential_stiffness_ratio=0.0", "dem.tangential_stiffness_ratio"},
   };
   for (const auto& b : bad) {
     const auto r = check_lammps(b.set, "SIFT_LMP=/bin/true");

@@ -94,8 +94,23 @@ TEST_CASE("crosscheck: bounds widen to Student's t for few seeds", "[crosscheck]
   CHECK(scalar_bound(1, 5) == scalar_z_max);   // one side without a spread: block errors
   CHECK(scalar_bound(2, 2) == Approx(19.21));  // 2 degrees of freedom
   CHECK(scalar_bound(3, 3) == Approx(6.62));
-  CHECK(scalar_bound(100, 100) == scalar_z_max);
+  CHECK(scalar_bound(100, 100) == Approx(3.07));  // t(120): never below t itself
+  CHECK(t_bound(1.4) == Approx(235.8));          // Welch dof rounds down: cautious
   CHECK(profile_bound(3, 3) == Approx(profile_rms_z_max * std::sqrt(2.0)));
   // Monotone: more seeds never loosen the bound.
   for (int n = 2; n < 40; ++n) CHECK(scalar_bound(n + 1, n + 1) <= scalar_bound(n, n));
+}
+
+TEST_CASE("crosscheck: a quantity on one side only is reported, not judged; nothing judged is "
+          "no agreement",
+          "[crosscheck]") {
+  std::mt19937 rng(9);
+  RunSummary unsteady = run(1.0, 0.01, rng);
+  unsteady.scalars.erase("B");  // e.g. no steady fit on this engine's seed
+  const auto a = combine({run(1.0, 0.01, rng)}), b = combine({unsteady});
+  const Verdict v = compare(a, b);
+  CHECK_FALSE(row(v, "B").judged);
+  CHECK(std::isnan(row(v, "B").b));
+  CHECK(v.agree);  // the profiles still agree
+  CHECK_FALSE(compare(SideSummary{}, SideSummary{}).agree);
 }

@@ -10,9 +10,12 @@
 //   scalars agree when |z| <= scalar_z_max; profiles and histories when the root mean square of
 //   z over their points (inside the flow) is <= profile_rms_z_max.
 // When both sides have N >= 2 seeds their errors are estimated from few runs, and z follows
-// Student's t with N_a + N_b - 2 degrees of freedom rather than a normal law: the scalar bound
-// becomes t's two-sided 99.73% quantile (19.2 at 2 degrees of freedom, 6.6 at 4, 3.3 at 30),
-// and the profile bound grows by t's standard deviation, sqrt(dof / (dof - 2)).
+// Student's t rather than a normal law: the scalar bound becomes t's two-sided 99.73% quantile
+// (19.2 at 2 degrees of freedom, 6.6 at 4, 3.3 at 30) at the Welch-Satterthwaite degrees of
+// freedom of the two errors, and the profile bound grows by t's standard deviation,
+// sqrt(dof / (dof - 2)) at N_a + N_b - 2. A scalar measured on one side only (no run of the
+// other reached a steady fit) is reported, not judged: the profiles, always compared, show an
+// arrested or faster flow. A comparison that judged nothing is no agreement.
 // Quantities whose error is a fit residual rather than a sampling error (the centre-of-mass
 // slope, the PDE least-squares q) are compared only with two seeds or more, from the spread.
 #include <map>
@@ -29,7 +32,9 @@ struct Measured {
   int n = 1;  // runs combined
 };
 
-// The bounds for a comparison of n_a against n_b runs (the rule above).
+// The bounds for a comparison of n_a against n_b runs (the rule above; scalar_bound at the
+// pooled N_a + N_b - 2 degrees of freedom, t_bound at any).
+double t_bound(double dof);
 double scalar_bound(int n_a, int n_b);
 double profile_bound(int n_a, int n_b);
 

@@ -11,10 +11,13 @@
 
 namespace sift::coupling::lammps {
 
+// An executable by name (a name with a '/' as given), or nullopt.
+std::optional<std::string> find_on_path(const std::string& name);
+
 // The lmp executable, or nullopt when there is none.
 std::optional<std::string> find_lmp();
 
-// The argument vector that runs `lmp -in deck -log log -screen none` on `ranks` ranks.
+// The argument vector that runs `lmp -in deck -log log` on `ranks` ranks.
 std::vector<std::string> lmp_command(const std::string& lmp, int ranks, const std::string& deck,
                                      const std::string& log);
 
