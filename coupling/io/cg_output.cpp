@@ -33,8 +33,8 @@ void write_cg_group(const h5::Group& root, const CgParams& params, const Units& 
   g.write("t1", t1);
   g.write("steady", steady);
   g.write("samples", samples);
-  const char* kernel_names[] = {"lucy", "gauss", "heaviside"};
-  g.set_attr("kernel", kernel_names[static_cast<int>(params.kernel)]);
+  g.set_attr("kernel", cg::with_kernel(params.kernel, params.width,
+                                       [](const auto& k) { return std::string(k.name); }));
   g.set_attr("width", units.to_user(params.width, Dim::length));
   g.set_attr("cutoff", units.to_user(cg::kernel_cutoff(params.kernel, params.width), Dim::length));
   g.set_attr("split", params.split == StressSplit::branch ? "branch" : "equal");

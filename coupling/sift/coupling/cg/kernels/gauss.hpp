@@ -12,6 +12,7 @@
 namespace sift::coupling::cg {
 
 struct GaussKernel {
+  static constexpr const char* name = "gauss";  // as the case file and /cg/kernel spell it
   double w;
   double c;
   double inv_w;

@@ -9,6 +9,7 @@
 namespace sift::coupling::cg {
 
 struct HeavisideKernel {
+  static constexpr const char* name = "heaviside";  // as the case file and /cg/kernel spell it
   double c;
   double inv_2c;
 

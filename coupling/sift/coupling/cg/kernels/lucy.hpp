@@ -12,6 +12,7 @@
 namespace sift::coupling::cg {
 
 struct LucyKernel {
+  static constexpr const char* name = "lucy";  // as the case file and /cg/kernel spell it
   double c;      // cutoff
   double inv_c;
 

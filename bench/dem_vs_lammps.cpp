@@ -1,0 +1,150 @@
+// sift's engine against LAMMPS on the same settled paper chute, in the same program run: the
+// packing of bench/dem_throughput (settled for t = 15 at t_c/12, then dt = 1e-4, t_c = 0.005,
+// the stiff paper case), written as a LAMMPS data file with sift's own deck (dem.engine =
+// "lammps", docs/engines.md), then the same number of steps on each engine at 1 and 2
+// threads / MPI ranks, the engines interleaved run by run. LAMMPS's time is its own "Loop time"
+// (no dumps in the timed part: one at each end); sift's the wall time of Engine::advance.
+//
+//   dem_vs_lammps [--quick]      (needs lmp on PATH or $SIFT_LMP; mpirun for 2 ranks)
+//
+// Prints `dem_vs_lammps engine=... workers=... median_s=... particle_steps_per_s=...` lines and
+// a table with the ratio sift / LAMMPS per worker count. Never writes a tracked file.
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "bench_cli.hpp"
+#include "sift/coupling/lammps/lammps_deck.hpp"
+#include "sift/coupling/lammps/lammps_process.hpp"
+#include "sift/dem/engine.hpp"
+
+using namespace sift;
+namespace fs = std::filesystem;
+
+namespace {
+
+dem::DemParams paper_params() {
+  dem::DemParams p;
+  p.n_small = 5000;
+  p.n_large = 1481;
+  p.size_ratio = 1.5;
+  p.length = 83.3;
+  p.width = 5.0;
+  p.angle_deg = 25.0;
+  p.contact_time = 0.005;
+  p.restitution = 0.6;
+  p.friction = 0.8;
+  p.time_step = 1e-4;
+  p.skin = 0.2;
+  p.seed = 1;
+  p.fill_fraction = 0.35;
+  p.base_coverage = 1.0;
+  return p;
+}
+
+dem::Scene scene_of(const dem::Engine& e) {
+  dem::Scene s;
+  s.length = e.length();
+  s.width = e.width();
+  s.gravity = e.gravity();
+  s.floor_wall = true;
+  const auto x = e.positions(), v = e.velocities(), w = e.angular_velocities();
+  const auto sp = e.species();
+  for (int species : {0, 1, 2})
+    for (std::size_t k = 0; k < x.size(); ++k)
+      if (sp[k] == species) {
+        s.position.push_back(x[k]);
+        s.velocity.push_back(v[k]);
+        s.omega.push_back(w[k]);
+        s.species.push_back(species);
+      }
+  return s;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const bool quick = sift::bench::quick_flag(argc, argv, "dem_vs_lammps");
+  const auto lmp = coupling::lammps::find_lmp();
+  if (!lmp) {
+    fmt::print(stderr, "dem_vs_lammps: no lmp (scripts/install-deps --with-lammps, or $SIFT_LMP)\n");
+    return 2;
+  }
+  const long long steps = quick ? 500 : 4000;
+  const int runs = quick ? 1 : 3;
+  const dem::DemParams paper = paper_params();
+  dem::DemParams settle = paper;
+  settle.time_step = paper.contact_time / 12.0;
+  settle.threads = 2;
+  dem::Engine settled(settle);
+  settled.advance(static_cast<long long>((quick ? 4.0 : 15.0) / settle.time_step));
+  const dem::Scene scene = scene_of(settled);
+  const double particles = static_cast<double>(scene.position.size());
+
+  const fs::path dir = fs::temp_directory_path() / ("sift_dem_vs_lammps_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  {
+    std::ofstream data(dir / "scene.data");
+    coupling::lammps::write_data_file(data, scene, paper);
+    coupling::lammps::Segment seg;
+    seg.start_file = "scene.data";
+    seg.steps = steps;
+    seg.dump_every = steps;
+    seg.atoms_dump = "atoms.dump", seg.pairs_dump = "pairs.dump", seg.restart_out = "end.restart";
+    std::ofstream deck(dir / "bench.in");
+    deck << coupling::lammps::input_deck(paper, scene, seg);
+  }
+  const std::regex loop_time(R"(Loop time of ([0-9.eE+-]+) on)");
+  fmt::print("# {} particles, {} steps per run, median of {} runs, load {}\n", particles, steps, runs,
+             sift::bench::load_average());
+  fmt::print("| workers | sift [particle-steps/s] | LAMMPS [particle-steps/s] | sift / LAMMPS |\n"
+             "|---|---|---|---|\n");
+  for (int workers : {1, 2}) {
+    std::vector<double> ts, tl;
+    for (int r = 0; r < runs; ++r) {
+      dem::DemParams p = paper;
+      p.threads = workers;
+      dem::Engine e(p, scene);
+      e.advance(steps / 10);  // warm up: first rebuilds, caches
+      const auto t0 = std::chrono::steady_clock::now();
+      e.advance(steps);
+      ts.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+
+      const std::string log = (dir / "log.lammps").string();
+      const int rc = coupling::lammps::run_process(
+          coupling::lammps::lmp_command(*lmp, workers, "bench.in", log), dir.string(),
+          (dir / "lmp.out").string());
+      std::ifstream in(log);
+      std::string line;
+      double t = -1;
+      std::smatch m;
+      while (std::getline(in, line))
+        if (std::regex_search(line, m, loop_time)) t = std::stod(m[1]);
+      if (rc != 0 || t < 0) {
+        fmt::print(stderr, "dem_vs_lammps: lmp failed (status {}); see {}\n", rc, log);
+        return 3;
+      }
+      tl.push_back(t);
+    }
+    const double rs = particles * steps / median(ts), rl = particles * steps / median(tl);
+    fmt::print(stderr, "dem_vs_lammps engine=sift workers={} median_s={:.3f} particle_steps_per_s={:.4g}\n",
+               workers, median(ts), rs);
+    fmt::print(stderr, "dem_vs_lammps engine=lammps workers={} median_s={:.3f} particle_steps_per_s={:.4g}\n",
+               workers, median(tl), rl);
+    fmt::print("| {} | {:.3g} | {:.3g} | {:.2f} |\n", workers, rs, rl, rs / rl);
+  }
+  fs::remove_all(dir);
+}
