@@ -1,4 +1,4 @@
-// The band LU that replaces SUNLinSol_Band (continuum/src/integrators/band_lu_solver.cpp)
+// The band LU that replaces SUNLinSol_Band (continuum/integrators/band_lu_solver.cpp)
 // against an independent dense solve (Eigen's partial-pivot LU) on random band systems: with
 // and without row swaps, several bandwidths, and a singular matrix reported as a recoverable
 // factorisation failure (the integrator then retries with a smaller step).
