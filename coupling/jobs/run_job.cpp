@@ -114,6 +114,7 @@ DemRecord record_of(const dem::Engine& engine, const Case& c) {
   r.dt = engine.dt();
   r.gravity = engine.gravity();
   r.workers = c.dem.threads;
+  r.rebuilds = engine.rebuild_count();
   return r;
 }
 
@@ -300,6 +301,9 @@ int run_case_job(const Case& c, const JobOptions& o) {
     g.set_attr("wall_s", wall);
     g.set_attr("particle_steps_per_s", static_cast<double>(rec.n_flow + rec.n_base) *
                                            static_cast<double>(rec.steps - rec.first_step) / wall);
+    // What the run really did: the neighbour list's builds set the cost of fast, soft flows
+    // (the paper's soft scene rebuilds every 5-11 steps, a slow chute every 80-150).
+    if (rec.rebuilds >= 0) g.set_attr("neighbor_rebuilds", static_cast<std::int64_t>(rec.rebuilds));
   }
 
   const auto& windows = acc.results();

@@ -33,6 +33,20 @@ TEST_CASE("sift run on the quick case writes every output and the large particle
     CHECK(root.exists(obj));
   }
   CHECK(root.open_group("compare").attr_string("verdict") == (r.status == 0 ? "pass" : "fail"));
+  {
+    // The engine and what it did: a rebuild waits until some particle has moved skin/2 =
+    // 0.1 d_s, about 1e-3 d_s per step at these speeds (u < 3, dt = 4e-4), so there are far
+    // fewer rebuilds than steps; the rate is particles x steps over the wall time.
+    const auto dem = root.open_group("dem");
+    CHECK(dem.attr_string("engine") == "sift");
+    const double steps = 300.0 / dem.attr_double("dt");
+    const auto rebuilds = dem.attr_int64("neighbor_rebuilds");
+    CHECK(rebuilds > 1);
+    CHECK(rebuilds < steps / 10);
+    const double n = dem.attr_double("n_small") + dem.attr_double("n_large") + dem.attr_double("n_base");
+    CHECK(dem.attr_double("particle_steps_per_s") ==
+          Approx(n * steps / dem.attr_double("wall_s")).epsilon(1e-6));
+  }
   // large particles rise: their centre of mass goes up and they move up relative to the bulk
   const auto com = root.read_double("compare/com_dem");
   REQUIRE(com.size() >= 3);

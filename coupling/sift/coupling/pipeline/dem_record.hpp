@@ -15,6 +15,7 @@ struct DemRecord {
   double dt = 0.0;              // scaled time
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  // scaled units
   int workers = 1;              // OpenMP threads (sift) or MPI ranks (LAMMPS)
+  long long rebuilds = -1;      // neighbour-list builds (sift's engine; -1: not counted)
 };
 
 }  // namespace sift::coupling
