@@ -7,6 +7,7 @@
 // Prints `dem_throughput scene=... threads=... particles=... steps=... median_s=...
 // particle_steps_per_s=...` per measurement and writes the table into docs/performance.md.
 #include "bench_cli.hpp"
+#include "paper_chute.hpp"
 #include "performance_doc.hpp"
 #include "sift/dem/engine.hpp"
 
@@ -22,51 +23,6 @@
 using namespace sift::dem;
 
 namespace {
-
-DemParams paper_params() {
-  DemParams p;
-  p.n_small = 5000;
-  p.n_large = 1481;
-  p.size_ratio = 1.5;
-  p.length = 83.3;
-  p.width = 5.0;
-  p.angle_deg = 25.0;
-  p.contact_time = 0.005;
-  p.restitution = 0.6;
-  p.friction = 0.8;
-  p.time_step = 1e-4;
-  p.skin = 0.2;
-  p.seed = 1;
-  p.fill_fraction = 0.35;
-  // As dense as random sequential addition gets in practice (287 base particles on 83.3 x 5;
-  // the LIGGGHTS reference scene had 291).
-  p.base_coverage = 1.0;
-  return p;
-}
-
-// The engine's state as a Scene, copied `copies` times along x (ids reassembled small, large,
-// base). Springs are not carried: the copy starts with fresh contacts.
-Scene replicate(const Engine& e, int copies) {
-  Scene s;
-  s.length = e.length() * copies;
-  s.width = e.width();
-  s.gravity = e.gravity();
-  s.floor_wall = true;
-  const auto x = e.positions(), v = e.velocities(), w = e.angular_velocities();
-  const auto sp = e.species();
-  for (int species : {0, 1, 2})
-    for (int c = 0; c < copies; ++c)
-      for (std::size_t k = 0; k < x.size(); ++k) {
-        if (sp[k] != species) continue;
-        Eigen::Vector3d xc = x[k];
-        xc.x() = xc.x() - e.length() * std::floor(xc.x() / e.length()) + c * e.length();
-        s.position.push_back(xc);
-        s.velocity.push_back(v[k]);
-        s.omega.push_back(w[k]);
-        s.species.push_back(species);
-      }
-  return s;
-}
 
 struct Row {
   std::string scene;
@@ -121,22 +77,13 @@ int main(int argc, char** argv) {
   const long long steps = quick ? 400 : 2000;
   const int runs = quick ? 3 : 7;
 
-  // Settle: the loose packing falls onto the base and starts to flow. A larger step (t_c/12,
-  // within the t_c/10 bound) makes this cheap; the measurement then uses dt = 1e-4.
-  const DemParams paper = paper_params();
-  DemParams settle = paper;
-  settle.time_step = paper.contact_time / 12.0;
-  settle.threads = 2;
+  // Settle: the loose packing falls onto the base and starts to flow.
+  const DemParams paper = sift::bench::paper_params();
   const double settle_time = quick ? 8.0 : 15.0;
-  const auto t0 = std::chrono::steady_clock::now();
-  Engine e(settle);
-  e.advance(static_cast<long long>(settle_time / settle.time_step));
-  fmt::print("# settled the paper scene for t = {} in {:.1f} s ({} particles)\n", settle_time,
-             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
-             e.n_particles());
+  const auto settled = sift::bench::settled_paper_chute(settle_time);
 
   std::vector<Row> rows;
-  const Scene one = replicate(e, 1), four = replicate(e, 4);
+  const Scene one = sift::bench::replicate(*settled, 1), four = sift::bench::replicate(*settled, 4);
   // The workload of cases/paper-r1.5-soft.toml: the same flowing packing with the MercuryDPM
   // driver's t_c = 4e-4 s (0.0511 sqrt(d_s/g)) and dt = t_c/50, ten times the stiff step, so
   // particles move ten times farther per step and the lists are rebuilt that much more often.
@@ -153,7 +100,7 @@ int main(int argc, char** argv) {
 
   std::string md =
       "DEM throughput (`bench/dem_throughput`): paper chute (theta = 25 deg, d_l/d_s = 1.5, "
-      "5000 small + 1481 large on a base of " + std::to_string(e.n_base()) +
+      "5000 small + 1481 large on a base of " + std::to_string(settled->n_base()) +
       ", t_c = 0.005, dt = 1e-4, skin 0.2), settled for t = " + fmt::format("{}", settle_time) +
       " after release, so flowing; particle-steps per second counting base particles, median of " +
       std::to_string(runs) + " runs, interleaved" + (quick ? " (--quick)" : "") +

@@ -22,6 +22,7 @@
 #include <unistd.h>
 
 #include "bench_cli.hpp"
+#include "paper_chute.hpp"
 #include "sift/coupling/lammps/lammps_deck.hpp"
 #include "sift/coupling/lammps/lammps_process.hpp"
 #include "sift/dem/engine.hpp"
@@ -30,44 +31,6 @@ using namespace sift;
 namespace fs = std::filesystem;
 
 namespace {
-
-dem::DemParams paper_params() {
-  dem::DemParams p;
-  p.n_small = 5000;
-  p.n_large = 1481;
-  p.size_ratio = 1.5;
-  p.length = 83.3;
-  p.width = 5.0;
-  p.angle_deg = 25.0;
-  p.contact_time = 0.005;
-  p.restitution = 0.6;
-  p.friction = 0.8;
-  p.time_step = 1e-4;
-  p.skin = 0.2;
-  p.seed = 1;
-  p.fill_fraction = 0.35;
-  p.base_coverage = 1.0;
-  return p;
-}
-
-dem::Scene scene_of(const dem::Engine& e) {
-  dem::Scene s;
-  s.length = e.length();
-  s.width = e.width();
-  s.gravity = e.gravity();
-  s.floor_wall = true;
-  const auto x = e.positions(), v = e.velocities(), w = e.angular_velocities();
-  const auto sp = e.species();
-  for (int species : {0, 1, 2})
-    for (std::size_t k = 0; k < x.size(); ++k)
-      if (sp[k] == species) {
-        s.position.push_back(x[k]);
-        s.velocity.push_back(v[k]);
-        s.omega.push_back(w[k]);
-        s.species.push_back(species);
-      }
-  return s;
-}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -85,13 +48,8 @@ int main(int argc, char** argv) {
   }
   const long long steps = quick ? 500 : 4000;
   const int runs = quick ? 1 : 3;
-  const dem::DemParams paper = paper_params();
-  dem::DemParams settle = paper;
-  settle.time_step = paper.contact_time / 12.0;
-  settle.threads = 2;
-  dem::Engine settled(settle);
-  settled.advance(static_cast<long long>((quick ? 4.0 : 15.0) / settle.time_step));
-  const dem::Scene scene = scene_of(settled);
+  const dem::DemParams paper = sift::bench::paper_params();
+  const dem::Scene scene = sift::bench::replicate(*sift::bench::settled_paper_chute(quick ? 4.0 : 15.0), 1);
   const double particles = static_cast<double>(scene.position.size());
 
   const fs::path dir = fs::temp_directory_path() / ("sift_dem_vs_lammps_" + std::to_string(::getpid()));

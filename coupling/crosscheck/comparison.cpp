@@ -9,30 +9,26 @@ namespace sift::coupling::crosscheck {
 
 namespace {
 
-// Seed mean and its error: the runs' block errors or the seed spread, whichever is larger.
-Measured combine_values(const std::vector<Measured>& m) {
+// The seed mean, and the standard error of the mean from the seeds' spread (NaN below 2 seeds).
+Measured seed_spread(const std::vector<Measured>& m) {
   const double n = static_cast<double>(m.size());
-  const int count = static_cast<int>(m.size());
-  double mean = 0.0, se2 = 0.0;
-  for (const auto& x : m) mean += x.value / n, se2 += x.se * x.se;
-  double se = std::sqrt(se2) / n;  // NaN when some run has no error of its own
-  if (m.size() >= 2) {
-    double var = 0.0;
-    for (const auto& x : m) var += (x.value - mean) * (x.value - mean);
-    const double spread = std::sqrt(var / (n - 1) / n);
-    se = std::isfinite(se) ? std::max(se, spread) : spread;
-  }
-  return {mean, se, count};
+  double mean = 0.0;
+  for (const auto& x : m) mean += x.value / n;
+  if (m.size() < 2) return {mean, NAN, static_cast<int>(m.size())};
+  double var = 0.0;
+  for (const auto& x : m) var += (x.value - mean) * (x.value - mean);
+  return {mean, std::sqrt(var / (n - 1) / n), static_cast<int>(m.size())};
 }
 
-// Seed spread alone (for quantities whose own error is a fit residual).
-Measured spread_only(const std::vector<Measured>& m) {
-  Measured r = combine_values(m);
-  if (m.size() < 2) return {r.value, NAN, r.n};
-  const double n = static_cast<double>(m.size());
-  double var = 0.0;
-  for (const auto& x : m) var += (x.value - r.value) * (x.value - r.value);
-  return {r.value, std::sqrt(var / (n - 1) / n), r.n};
+// Seed mean and its error: the runs' block errors or the seed spread, whichever is larger.
+Measured combine_values(const std::vector<Measured>& m) {
+  Measured r = seed_spread(m);
+  double se2 = 0.0;
+  for (const auto& x : m) se2 += x.se * x.se;
+  const double blocks = std::sqrt(se2) / static_cast<double>(m.size());  // NaN if a run has none
+  if (!std::isfinite(r.se)) r.se = blocks;
+  else if (std::isfinite(blocks)) r.se = std::max(r.se, blocks);
+  return r;
 }
 
 // b's series at a's points, linear in x; NaN outside b's range.
@@ -105,7 +101,7 @@ SideSummary combine(const std::vector<RunSummary>& runs) {
       out.scalars[name] = {NAN, NAN, 0};  // no run has it (e.g. every one still accelerating)
       continue;
     }
-    out.scalars[name] = fit ? spread_only(m) : combine_values(m);
+    out.scalars[name] = fit ? seed_spread(m) : combine_values(m);
   }
   for (const auto& [name, first] : runs.front().series) {
     Series s = first;

@@ -67,4 +67,17 @@ void RunFile::commit() {
   committed_ = true;
 }
 
+bool made_from_case(const std::string& path, const Case& c) {
+  h5::File f(path, h5::File::Mode::read_only);
+  const h5::Group root = f.root();
+  if (!root.has_attr("case_toml")) return false;
+  try {
+    const Case stored = read_case_text(root.attr_string("case_toml"), path,
+                                       {"dem.threads=" + std::to_string(c.dem.threads)});
+    return format_case(stored) == format_case(c);
+  } catch (const ConfigError&) {
+    return false;
+  }
+}
+
 }  // namespace sift::coupling

@@ -10,10 +10,10 @@
 #include "sift/coupling/case/case_reader.hpp"
 #include "sift/coupling/crosscheck/run_summary.hpp"
 #include "sift/coupling/io/plot_script.hpp"
+#include "sift/coupling/io/run_file.hpp"
 #include "sift/coupling/jobs.hpp"
 #include "sift/coupling/lammps/lammps_dem.hpp"
 #include "sift/error.hpp"
-#include "sift/h5/h5.hpp"
 
 namespace sift::coupling {
 
@@ -25,16 +25,11 @@ struct FileCloser {
   void operator()(std::FILE* f) const { if (f) std::fclose(f); }
 };
 
-// A run of the crosscheck's folder is reused when complete and made from the same case (a
-// crosscheck started again continues where it stopped); one from another case is refused.
+// A run of the crosscheck's folder is reused when complete and made from the same case (threads
+// aside; a crosscheck started again continues where it stopped); one from another case is refused.
 bool reusable(const std::string& path, const Case& c) {
   if (!fs::exists(path)) return false;
-  std::string stored;
-  {
-    h5::File f(path, h5::File::Mode::read_only);
-    stored = f.root().attr_string("case_toml");
-  }
-  if (stored != format_case(c))
+  if (!made_from_case(path, c))
     throw IoError(path, "", "a run of another case (the case or --set changed): remove it or use "
                             "another -o");
   return true;

@@ -10,6 +10,7 @@
 #include "sift/coupling/case/case_reader.hpp"
 #include "sift/coupling/io/output_lock.hpp"
 #include "sift/coupling/io/plot_script.hpp"
+#include "sift/coupling/io/run_file.hpp"
 #include "sift/coupling/jobs.hpp"
 #include "sift/coupling/sweep/dispatch.hpp"
 #include "sift/coupling/sweep/run_point.hpp"
@@ -33,25 +34,12 @@ std::string default_dir(const std::string& sweep_file) {
   return stem + "_sweep";
 }
 
-// A complete run file left by an earlier start must be of the same case, or the sweep file (or
-// its base case) changed since: refuse rather than mix two studies in one summary. The thread
-// count is not part of a run's identity: another count changes the sums' order, which the chaotic
-// dynamics turn into another but statistically equivalent realisation of the same flow.
+// A complete run file left by an earlier start must be of the same case (threads aside), or the
+// sweep file (or its base case) changed since: refuse rather than mix two studies in one summary.
 void check_existing(const Plan& plan, const std::string& dir) {
   for (const auto& p : plan.points) {
     const std::string file = run_file_of(dir, p);
-    if (!fs::exists(file)) continue;
-    h5::File f(file, h5::File::Mode::read_only);
-    const h5::Group root = f.root();
-    const std::string stored = root.has_attr("case_toml") ? root.attr_string("case_toml") : "";
-    bool same = false;
-    try {
-      same = format_case(read_case_text(stored, file, {fmt::format("dem.threads={}", p.resolved.dem.threads)})) ==
-             format_case(p.resolved);
-    } catch (const ConfigError&) {
-      same = false;
-    }
-    if (!same)
+    if (fs::exists(file) && !made_from_case(file, p.resolved))
       throw ConfigError(plan.sweep_file, 0, "", "",
                         fmt::format("{} exists but was made from another case than run {} of this "
                                     "sweep", file, p.name),

@@ -48,4 +48,10 @@ OutputLock claim_output(const std::string& path, bool force, const std::string& 
 // Current UTC time as ISO 8601, for the `created` attribute.
 std::string utc_timestamp();
 
+// Whether the run file at `path` was made from case `c`: its stored case, read again with c's
+// thread count, resolves to c. The thread count is not part of a run's identity: another count
+// changes the sums' order, which the chaotic dynamics turn into another but statistically
+// equivalent realisation of the same flow. A file whose case cannot be read is not of c.
+bool made_from_case(const std::string& path, const Case& c);
+
 }  // namespace sift::coupling
