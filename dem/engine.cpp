@@ -168,12 +168,12 @@ void Engine::build_lists_and_extend() {
 }
 
 void Engine::rebuild() {
-  rebuild_begin(1);
+  rebuild_begin(1, step_);
   builder_.rows(0);
   rebuild_end();
 }
 
-void Engine::rebuild_begin(int ranges) {
+void Engine::rebuild_begin(int ranges, long long step) {
   const int nf = p_.n_flow;
   // Keep the springs of touching pairs by id: the slots are about to be renumbered.
   SpringStore& springs = pending_springs_;
@@ -206,7 +206,17 @@ void Engine::rebuild_begin(int ranges) {
   xr_ = p_.x;
   yr_ = p_.y;
   zr_ = p_.z;
+  flow_ = FlowReference::measure(p_, flow_bin, step);
+  set_reference_velocities();
   builder_.prepare(p_, xr_.data(), yr_.data(), zr_.data(), box_, skin_, ranges);
+}
+
+void Engine::set_reference_velocities() {
+  const int nf = p_.n_flow;
+  flow_.finish(p_);
+  ur_.resize(nf);
+  vr_.resize(nf);
+  for (int i = 0; i < nf; ++i) flow_.at(zr_[i], ur_[i], vr_[i]);
 }
 
 void Engine::rebuild_end() {
@@ -407,15 +417,16 @@ void Engine::advance(long long n) {
 }
 
 // One parallel region for all n steps (a region per phase would cost a fork and join each).
-// Per step, two barriers: kick + drift of the own range; barrier; rebuild if some particle moved
-// more than skin/2 (one thread, the others wait); forces of the own rows; barrier; overlap check,
+// Per step, two barriers: kick + drift of the own range; barrier; rebuild once the list may miss
+// a pair (FlowReference::holds; the partner search shared); forces of the own rows; barrier; overlap check,
 // ghosts onto the own range and the closing kick. The next step's kick + drift touches only the
 // own range, so it needs no barrier before it. Every thread takes the same branches from the
 // same shared values, so the barriers always match.
 template <bool Record>
 void Engine::advance_impl(long long n) {
   if (n <= 0) return;
-  const double h = 0.5 * dt_, trigger = 0.25 * skin_ * skin_;
+  const double h = 0.5 * dt_;
+  const long long step0 = step_;  // read before the region: thread 0 writes step_ inside it
   std::vector<double> moved(threads_, 0.0), overlap(threads_, 0.0);
   std::exception_ptr error;
   Barrier barrier(threads_);
@@ -426,18 +437,21 @@ void Engine::advance_impl(long long n) {
     // same branch; thread 0 writes it back.
     OverlapWatch watch = watch_;
     for (long long s = 0; s < n; ++s) {
-      moved[t] = kick_drift(p_, xr_.data(), yr_.data(), zr_.data(), nl_.part[t], nl_.part[t + 1],
-                            h, dt_);
+      const long long step = step0 + s + 1;  // the step the drifted positions belong to
+      const FlowReference::Bound bound = flow_.bound;  // thread 0 may rebuild below
+      const double tau = static_cast<double>(step - bound.step) * dt_;
+      moved[t] = kick_drift(p_, xr_.data(), yr_.data(), zr_.data(), ur_.data(), vr_.data(), tau,
+                            nl_.part[t], nl_.part[t + 1], h, dt_);
       barrier.arrive_and_wait();
       double worst = 0.0;
       for (double m : moved) worst = std::max(worst, m);  // +inf: a non-finite state
-      if (worst > trigger) {
+      if (!std::isfinite(worst) || !bound.holds(std::sqrt(worst), tau, skin_, cutoff_, box_)) {
         // The rebuild: thread 0 saves the springs, re-sorts and bins; every thread then finds
         // the partners of its share of the rows; thread 0 assembles the lists.
         if (t == 0) {
           try {
             check_state(worst);
-            rebuild_begin(threads_);
+            rebuild_begin(threads_, step);
           } catch (...) {
             error = std::current_exception();
           }
@@ -455,7 +469,6 @@ void Engine::advance_impl(long long n) {
         barrier.arrive_and_wait();
         if (error) break;
       }
-      const long long step = step_ + 1;
       overlap[t] = force_phase<Record>(t);
       barrier.arrive_and_wait();
       if (t == 0) {

@@ -2,6 +2,7 @@
 #include "sift/dem/engine.hpp"
 #include "sift/dem/neighbor/spring_store.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -47,6 +48,10 @@ State Engine::save_state() const {
     for (int k = nl_.base_row[i]; k < nl_.base_row[i + 1]; ++k)
       keep(i, nl_.base_j[k], nl_.bxi_x[k], nl_.bxi_y[k], nl_.bxi_z[k]);
   }
+  s.flow_z = flow_.z;
+  s.flow_vx = flow_.vx;
+  s.flow_vy = flow_.vy;
+  s.flow_step = flow_.bound.step;
   s.rng = rng_.state();
   return s;
 }
@@ -65,6 +70,9 @@ void Engine::restore_state(const State& s) {
     fail("flowing-particle arrays must match " + std::to_string(nf) + " flowing particles");
   if (s.spring_i.size() != s.spring_j.size() || s.spring.size() != 3 * s.spring_i.size())
     fail("spring arrays must have matching sizes");
+  if (s.flow_vx.size() != s.flow_z.size() || s.flow_vy.size() != s.flow_z.size() ||
+      !std::is_sorted(s.flow_z.begin(), s.flow_z.end()) || s.flow_step > s.step)
+    fail("reference flow: nodes must have matching sizes and ascending z, built at or before the step");
   {
     std::vector<char> seen(nf, 0);
     for (int id : s.order) {
@@ -99,7 +107,13 @@ void Engine::restore_state(const State& s) {
       xr_[k] = p_.x[k], yr_[k] = p_.y[k], zr_[k] = p_.z[k];
     }
   }
-  // The same reference positions in the same order give the same lists as the uninterrupted run.
+  // The same reference positions and flow in the same order give the same lists and the same
+  // rebuild steps as the uninterrupted run.
+  flow_.z = s.flow_z;
+  flow_.vx = s.flow_vx;
+  flow_.vy = s.flow_vy;
+  flow_.bound.step = s.flow_step;
+  set_reference_velocities();
   build_lists_and_extend();
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t q = 3 * static_cast<std::size_t>(p_.id[k]);

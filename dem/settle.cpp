@@ -73,6 +73,7 @@ SettleResult Engine::settle(const SettleOptions& o) {
   for (int i = 0; i < p_.n_flow; ++i) p_.vx[i] = p_.vy[i] = p_.vz[i] = p_.wx[i] = p_.wy[i] = p_.wz[i] = 0.0;
   step_ = 0;
   t_ = 0.0;
+  rebuild();  // the list and its reference flow (now at rest) start at step 0
   compute_forces<true>();
   watch_.clear();
   unwrap_potential_ = 0.0;

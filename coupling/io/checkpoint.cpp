@@ -91,6 +91,10 @@ void write_checkpoint(const std::string& path, const dem::State& s, const std::s
     g.write("torque", s.torque, {n, 3});
     g.write("reference_position", s.reference_position, {s.reference_position.size() / 3, 3});
     write_ints(g, "order", s.order);
+    g.write("flow_z", s.flow_z, {s.flow_z.size()});
+    g.write("flow_vx", s.flow_vx, {s.flow_vx.size()});
+    g.write("flow_vy", s.flow_vy, {s.flow_vy.size()});
+    g.set_attr("flow_step", static_cast<std::int64_t>(s.flow_step));
     write_ints(g, "spring_i", s.spring_i);
     write_ints(g, "spring_j", s.spring_j);
     g.write("spring", s.spring, {s.spring.size() / 3, 3});
@@ -166,6 +170,17 @@ dem::State read_checkpoint(const std::string& path, std::string* case_toml,
     s.torque = g.read_double("torque");
     s.reference_position = g.read_double("reference_position");
     s.order = read_ints(g, "order");
+    // Checkpoints written before the flow-referenced rebuild criterion have no reference flow:
+    // they continue as built "now" with V = 0, which their reference positions satisfy (no
+    // particle is more than skin/2 from them). Physics-equivalent, not bitwise the old engine.
+    if (g.exists("flow_z")) {
+      s.flow_z = g.read_double("flow_z");
+      s.flow_vx = g.read_double("flow_vx");
+      s.flow_vy = g.read_double("flow_vy");
+      s.flow_step = g.attr_int64("flow_step");
+    } else {
+      s.flow_step = s.step;
+    }
     s.spring_i = read_ints(g, "spring_i");
     s.spring_j = read_ints(g, "spring_j");
     s.spring = g.read_double("spring");

@@ -1,9 +1,9 @@
 #pragma once
 // The chute's box, periodic in x (length) and y (width), open in z, and its minimum image: the
 // one formula every caller uses. Positions are wrapped into [0, side) at neighbour-list
-// rebuilds and move less than the skin between them, so a separation is always within 1.5
-// sides and one conditional shift finds its nearest image; written as a select, it vectorises
-// in the pair loop.
+// rebuilds and move less than a quarter side between them (FlowReference::Bound::holds), so a
+// separation is always within 1.5 sides and one conditional shift finds its nearest image;
+// written as a select, it vectorises in the pair loop.
 namespace sift::dem {
 
 struct Box {

@@ -16,6 +16,7 @@
 #include "sift/dem/contact/pair_params.hpp"
 #include "sift/dem/dem_params.hpp"
 #include "sift/dem/failure/overlap_watch.hpp"
+#include "sift/dem/neighbor/flow_reference.hpp"
 #include "sift/dem/neighbor/neighbor_list.hpp"
 #include "sift/dem/neighbor/spring_store.hpp"
 #include "sift/dem/particles.hpp"
@@ -72,6 +73,9 @@ class Engine {
   //   - or the state is not finite, or a flowing particle is below the floor.
   static constexpr double energy_check_contact_times = 10.0;
   static constexpr double energy_rise_tolerance = 0.1;
+  // Bin height (d_s) of the reference flow that decides when the neighbour list is rebuilt
+  // (FlowReference): fine enough to follow the shear, coarse enough for well-filled bins.
+  static constexpr double flow_bin = 1.0;
 
   explicit Engine(const DemParams& params);
   Engine(const DemParams& params, const Scene& scene);
@@ -136,8 +140,11 @@ class Engine {
   void restore_state(const State& s);
 
  private:
-  void rebuild();                 // rebuild_begin(1), rows, rebuild_end: one thread
-  void rebuild_begin(int ranges); // springs kept by id, wrap, re-sort, bin (one thread)
+  void rebuild();                 // rebuild_begin(1, step_), rows, rebuild_end: one thread
+  // Springs kept by id, wrap, re-sort, reference flow, bin (one thread); `step` is the step
+  // the current positions belong to.
+  void rebuild_begin(int ranges, long long step);
+  void set_reference_velocities();  // ur_, vr_ from flow_ at the reference heights
   void rebuild_end();             // lists assembled, springs restored (one thread)
   void finish_lists();
   void build_lists_and_extend();
@@ -166,6 +173,8 @@ class Engine {
   NeighborBuilder builder_;
   SpringStore pending_springs_;  // springs by id across a rebuild
   std::vector<double> xr_, yr_, zr_;        // positions at the last build, internal order
+  FlowReference flow_;                      // the reference flow of the last build ...
+  std::vector<double> ur_, vr_;             // ... at each flowing particle's reference height
   std::vector<double> wxi_x_, wxi_y_, wxi_z_;  // floor-wall springs, per flowing particle
   std::vector<double> radius_by_id_, mass_by_id_;
   std::vector<int> species_by_id_;

@@ -21,6 +21,9 @@ struct State {
   // and the internal order at that build (internal index -> id).
   std::vector<double> reference_position;
   std::vector<int> order;
+  // The reference flow of that build (FlowReference): its nodes z, V_x, V_y and the build's step.
+  std::vector<double> flow_z, flow_vx, flow_vy;
+  long long flow_step = 0;
   // Tangential springs of touching pairs: the spring on the oriented pair (spring_i, spring_j)
   // (public ids), spring M x 3. Floor-wall springs per flowing particle (N_flow x 3, id order).
   std::vector<int> spring_i, spring_j;

@@ -13,9 +13,10 @@ namespace sift::dem {
 void kick(Particles& p, int begin, int end, double h);
 
 // The opening half of a step, fused: v += h F/m, w += h T/I, then x += dt v, for [begin, end);
-// returns the largest squared displacement from the reference positions (xr, yr, zr), or +inf
-// if some position is not finite.
-double kick_drift(Particles& p, const double* xr, const double* yr, const double* zr, int begin,
-                  int end, double h, double dt);
+// returns the largest squared deviation from the reference displacement since the last build,
+// |x - (xr + tau ur, yr + tau vr, zr)|^2 (FlowReference), or +inf if some position is not finite.
+double kick_drift(Particles& p, const double* xr, const double* yr, const double* zr,
+                  const double* ur, const double* vr, double tau, int begin, int end, double h,
+                  double dt);
 
 }  // namespace sift::dem

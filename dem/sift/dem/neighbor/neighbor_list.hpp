@@ -1,6 +1,6 @@
 #pragma once
-// Verlet neighbour lists with a skin, built from linked cells and kept until some particle has
-// moved more than skin/2 since the build (then no pair can have closed the gap unseen).
+// Verlet neighbour lists with a skin, built from linked cells and kept while no pair can have
+// closed the gap unseen: relative to the mean flow, see FlowReference.
 //
 // Two lists, both with rows over the flowing particles (internal order):
 //  - pairs: the half list of flowing partners j > i, with their tangential springs;
