@@ -51,6 +51,7 @@ include(SiftLibrary)
 add_subdirectory(common)
 add_subdirectory(dem)
 add_subdirectory(continuum)
+add_subdirectory(cg)
 add_subdirectory(coupling)
 add_subdirectory(apps)
 

@@ -16,21 +16,21 @@
 
 #include "bench_cli.hpp"
 #include "performance_doc.hpp"
-#include "sift/coupling/cg/accumulator.hpp"
-#include "sift/coupling/cg/contact_point.hpp"
-#include "sift/coupling/cg/moments.hpp"
+#include "sift/cg/accumulator.hpp"
+#include "sift/cg/contact_point.hpp"
+#include "sift/cg/moments.hpp"
 
-using namespace sift::coupling;
-using namespace sift::coupling::cg;
+namespace cg = sift::cg;
+using namespace sift::cg;
 
 namespace {
 
 // Jittered lattice (spacing 1) of flowing particles above a base layer; contacts between lattice
 // neighbours closer than the sum of radii plus 10% (about 25k, as in the paper scene).
-Frame paper_frame() {
+cg::Frame paper_frame() {
   std::mt19937_64 rng(1);
   std::uniform_real_distribution<double> jitter(-0.08, 0.08), u01(0, 1);
-  Frame f;
+  cg::Frame f;
   f.length_x = 83.3;
   f.length_y = 5.0;
   f.area = f.length_x * f.length_y;
@@ -83,7 +83,7 @@ Frame paper_frame() {
               d.x() -= f.length_x * std::round(d.x() / f.length_x);
               d.y() -= f.length_y * std::round(d.y() / f.length_y);
               if (d.norm() > 1.1 * (f.radius[i] + f.radius[j])) continue;
-              Contact c;
+              cg::Contact c;
               c.i = j;  // upper particle first
               c.j = i;
               c.point = contact_point(f.position[j], f.radius[j], f.position[j] + d, f.radius[i]);
@@ -126,8 +126,8 @@ Timing median_ms(F&& work, int repeats) {
 // `cg_cost --profile N`: N samples of the default setting (Lucy w = 1, dz = 0.1, 1 thread) and
 // nothing else, for instruction counts under callgrind
 // (valgrind --tool=callgrind --toggle-collect='*sample_moments*' cg_cost --profile 3).
-int profile(const Frame& f, int n) {
-  CgParams p;
+int profile(const cg::Frame& f, int n) {
+  cg::CgParams p;
   const ProfileGrid g = make_grid(p, f);
   Moments m;
   MomentWorkspace work;
@@ -138,7 +138,7 @@ int profile(const Frame& f, int n) {
 
 int main(int argc, char** argv) {
   sift::bench::take_write_docs_flag(argc, argv);
-  const Frame f = paper_frame();
+  const cg::Frame f = paper_frame();
   if (argc == 3 && std::string(argv[1]) == "--profile") return profile(f, std::atoi(argv[2]));
   long n_flow = 0;
   for (int s : f.species) n_flow += s != base;
@@ -151,16 +151,16 @@ int main(int argc, char** argv) {
       "|---|---|---|---|---|---|---|---|---|---|\n";
   double reference = 0.0;
   struct Case {
-    KernelKind kind;
+    cg::KernelKind kind;
     const char* name;
     double width, dz;
     int threads;
   };
-  for (const Case& c : {Case{KernelKind::lucy, "lucy", 1.0, 0.1, 1}, Case{KernelKind::lucy, "lucy", 1.0, 0.1, 2},
-                        Case{KernelKind::lucy, "lucy", 1.0, 0.05, 1}, Case{KernelKind::lucy, "lucy", 0.5, 0.1, 1},
-                        Case{KernelKind::gauss, "gauss", 1.0 / 1.6, 0.1, 1},
-                        Case{KernelKind::heaviside, "heaviside", 1.0, 0.1, 1}}) {
-    CgParams p;
+  for (const Case& c : {Case{cg::KernelKind::lucy, "lucy", 1.0, 0.1, 1}, Case{cg::KernelKind::lucy, "lucy", 1.0, 0.1, 2},
+                        Case{cg::KernelKind::lucy, "lucy", 1.0, 0.05, 1}, Case{cg::KernelKind::lucy, "lucy", 0.5, 0.1, 1},
+                        Case{cg::KernelKind::gauss, "gauss", 1.0 / 1.6, 0.1, 1},
+                        Case{cg::KernelKind::heaviside, "heaviside", 1.0, 0.1, 1}}) {
+    cg::CgParams p;
     p.threads = c.threads;
     p.kernel = c.kind;
     p.width = c.width;
@@ -173,7 +173,7 @@ int main(int argc, char** argv) {
     sample_moments(f, p, g, m, work);  // warm-up
     const Timing ms = median_ms([&] { sample_moments(f, p, g, m, work); }, 21);
     CgAccumulator acc(p, g);
-    Frame fr = f;
+    cg::Frame fr = f;
     double t = 0.0;
     const Timing acc_ms = median_ms([&] { fr.t = (t += 0.01); acc.add(fr); }, 21);
     fmt::print("cg_cost scene=paper kernel={} width={} dz={} threads={} nz={} particles={} contacts={} "

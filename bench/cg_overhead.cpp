@@ -4,7 +4,7 @@
 // (cases/paper-r1.5.toml: Lucy w = d_s, dz = d_s/10, branch split), in three modes:
 //   dem        contacts not recorded, no CG: the DEM wall time the target refers to;
 //   cg         CG sampling as `sift run` does it: contacts recorded only for the step before a
-//              sample, the Frame built into reused buffers, CgAccumulator::add;
+//              sample, the cg::Frame built into reused buffers, CgAccumulator::add;
 //   cg_always  the same with contacts recorded on every step (how `sift run` did it before).
 // The paper case is in SI: 0.01 s is 0.01 / sqrt(d_s/g) = 1.279 time units, 12786 steps of
 // dt = t_c/50. A second interval of 0.01 time units (100 steps) shows the CG's own cost at a
@@ -30,7 +30,7 @@
 #include "bench_cli.hpp"
 #include "performance_doc.hpp"
 #include "sift/coupling/case/case_reader.hpp"
-#include "sift/coupling/cg/accumulator.hpp"
+#include "sift/cg/accumulator.hpp"
 #include "sift/coupling/pipeline/engine_frame.hpp"
 #include "sift/dem/engine.hpp"
 
@@ -61,7 +61,7 @@ struct Row {
   long long steps;
   std::unique_ptr<dem::Engine> engine;
   std::unique_ptr<cg::CgAccumulator> acc;
-  Frame frame;
+  cg::Frame frame;
   std::vector<double> wall_s, cg_s;
   std::vector<long> samples;
 
@@ -130,7 +130,7 @@ int main(int argc, char** argv) {
                 {}, {}};
         row.engine->restore_state(state);
         row.engine->set_record_contacts(mode == Mode::cg_always);
-        CgParams cg = c.cg;
+        cg::CgParams cg = c.cg;
         cg.sample_interval = interval;
         row.acc = std::make_unique<cg::CgAccumulator>(cg);
         rows.push_back(std::move(row));

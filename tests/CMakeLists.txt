@@ -1,6 +1,7 @@
 sift_add_test_suite(test_common ${CMAKE_CURRENT_SOURCE_DIR}/common sift_common)
 sift_add_test_suite(test_dem ${CMAKE_CURRENT_SOURCE_DIR}/dem sift_dem)
 sift_add_test_suite(test_continuum ${CMAKE_CURRENT_SOURCE_DIR}/continuum sift_continuum Eigen3::Eigen)
+sift_add_test_suite(test_cg ${CMAKE_CURRENT_SOURCE_DIR}/cg sift_cg)
 sift_add_test_suite(test_coupling ${CMAKE_CURRENT_SOURCE_DIR}/coupling sift_coupling)
 sift_add_test_suite(test_cli ${CMAKE_CURRENT_SOURCE_DIR}/cli sift_coupling)
 foreach(t test_cli test_cli_slow)

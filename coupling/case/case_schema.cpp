@@ -381,15 +381,15 @@ std::vector<KeySpec> build_schema() {
                       [](Case& c) -> bool& { return c.dem.allow_large_time_step; },
                       "permit time_step > contact_time/10"));
 
-  k.push_back(choice<KernelKind>("cg.kernel", [](Case& c) -> KernelKind& { return c.cg.kernel; },
-                                 {{"lucy", KernelKind::lucy},
-                                  {"gauss", KernelKind::gauss},
-                                  {"heaviside", KernelKind::heaviside}},
+  k.push_back(choice<cg::KernelKind>("cg.kernel", [](Case& c) -> cg::KernelKind& { return c.cg.kernel; },
+                                 {{"lucy", cg::KernelKind::lucy},
+                                  {"gauss", cg::KernelKind::gauss},
+                                  {"heaviside", cg::KernelKind::heaviside}},
                                  "coarse-graining kernel"));
   k.push_back(number("cg.width", Dim::length, [](Case& c) -> double& { return c.cg.width; },
                      positive(), "kernel width w (Lucy cutoff 2w, Gauss cutoff 3w)"));
-  k.push_back(choice<StressSplit>("cg.split", [](Case& c) -> StressSplit& { return c.cg.split; },
-                                  {{"branch", StressSplit::branch}, {"equal", StressSplit::equal}},
+  k.push_back(choice<cg::StressSplit>("cg.split", [](Case& c) -> cg::StressSplit& { return c.cg.split; },
+                                  {{"branch", cg::StressSplit::branch}, {"equal", cg::StressSplit::equal}},
                                   "interspecies contact stress split"));
   k.push_back(number("cg.dz", Dim::length, [](Case& c) -> double& { return c.cg.dz; }, positive(),
                      "profile spacing"));

@@ -18,7 +18,7 @@
 #include <map>
 #include <optional>
 
-#include "sift/coupling/cg/contact_point.hpp"
+#include "sift/cg/contact_point.hpp"
 #include "sift/coupling/interop/frame_source.hpp"
 #include "sift/coupling/interop/line_reader.hpp"
 #include "sift/error.hpp"

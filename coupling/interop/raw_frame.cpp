@@ -9,7 +9,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
-#include "sift/coupling/cg/contact_point.hpp"
+#include "sift/cg/contact_point.hpp"
 #include "sift/error.hpp"
 
 namespace sift::coupling::interop {
@@ -29,10 +29,10 @@ std::uint64_t pair_key(long a, long b) {
 
 }  // namespace
 
-Frame to_frame(const RawFrame& raw, const InteropConfig& io, const Eigen::Vector3d& gravity_dir) {
+cg::Frame to_frame(const RawFrame& raw, const InteropConfig& io, const Eigen::Vector3d& gravity_dir) {
   const double L = io.length_scale(), T = io.time_scale(), M = io.mass_scale();
   const double V = L / T, F = io.force_scale();
-  Frame f;
+  cg::Frame f;
   f.t = raw.t * T;
   const double lx = io.length_x.value_or(raw.hi.x() - raw.lo.x());
   const double ly = io.length_y.value_or(raw.hi.y() - raw.lo.y());
@@ -80,7 +80,7 @@ Frame to_frame(const RawFrame& raw, const InteropConfig& io, const Eigen::Vector
       bad(raw.particle_file, p.line, fmt::format("particle id {} appears twice in one frame", p.id),
           "unique ids");
     int role = it->second;
-    if (io.fixed_below && p.position.z() < *io.fixed_below) role = base;
+    if (io.fixed_below && p.position.z() < *io.fixed_below) role = cg::base;
     f.species[k] = role;
     f.position[k] = p.position * L;
     f.velocity[k] = p.velocity * V;
@@ -102,11 +102,11 @@ Frame to_frame(const RawFrame& raw, const InteropConfig& io, const Eigen::Vector
       bad(raw.contact_file, c.line,
           fmt::format("contact names particle {}, not in the frame", c.id_i),
           "ids of the particle file's frame at the same time");
-    Contact out;
+    cg::Contact out;
     out.i = ii->second;
     out.force = c.force * F;
     if (c.id_j == RawContact::wall) {
-      out.j = Contact::floor_wall;
+      out.j = cg::Contact::floor_wall;
     } else {
       const auto jj = index.find(c.id_j);
       if (jj == index.end())
@@ -118,7 +118,7 @@ Frame to_frame(const RawFrame& raw, const InteropConfig& io, const Eigen::Vector
     }
     if (c.has_point) {
       out.point = c.point * L;
-    } else if (out.j == Contact::floor_wall) {
+    } else if (out.j == cg::Contact::floor_wall) {
       bad(raw.contact_file, c.line, "wall contact without a contact point", "a contact point");
     } else {
       // DESIGN §2 contact point from the centres (j's image nearest to i) and the radii. The

@@ -1,6 +1,6 @@
 #include "sift/coupling/io/cg_output.hpp"
 
-#include "sift/coupling/cg/kernels/kernel.hpp"
+#include "sift/cg/kernels/kernel.hpp"
 
 namespace sift::coupling {
 
@@ -13,7 +13,7 @@ double cg_field_scale(const std::string& name, const Units& u) {
   return 1.0;  // phi
 }
 
-void write_cg_group(const h5::Group& root, const CgParams& params, const Units& units,
+void write_cg_group(const h5::Group& root, const cg::CgParams& params, const Units& units,
                     const std::vector<cg::CgWindowResult>& windows) {
   const h5::Group g = root.require_group("cg");
   const auto nw = static_cast<std::uint64_t>(windows.size());
@@ -37,7 +37,7 @@ void write_cg_group(const h5::Group& root, const CgParams& params, const Units& 
                                        [](const auto& k) { return std::string(k.name); }));
   g.set_attr("width", units.to_user(params.width, Dim::length));
   g.set_attr("cutoff", units.to_user(cg::kernel_cutoff(params.kernel, params.width), Dim::length));
-  g.set_attr("split", params.split == StressSplit::branch ? "branch" : "equal");
+  g.set_attr("split", params.split == cg::StressSplit::branch ? "branch" : "equal");
   g.set_attr("blocks", static_cast<std::int64_t>(params.blocks));
   // One dataset per field: gather the windows' arrays by name.
   struct Gathered {

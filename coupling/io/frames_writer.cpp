@@ -30,7 +30,7 @@ std::vector<Eigen::Vector3d> unflatten(const std::vector<double>& v, double scal
 
 std::string frame_name(long index) { return fmt::format("{:06d}", index); }
 
-void write_frame(const h5::Group& root, long index, const Frame& f,
+void write_frame(const h5::Group& root, long index, const cg::Frame& f,
                  const std::vector<Eigen::Vector3d>& omega, bool with_contacts, double length,
                  double time, double mass) {
   const h5::Group g = root.require_group("dem/frames/" + frame_name(index));
@@ -65,17 +65,17 @@ void write_frame(const h5::Group& root, long index, const Frame& f,
     }
   }
   const h5::Group cg = g.require_group("contacts");
-  cg.set_attr("floor_wall_index", std::int64_t{Contact::floor_wall});
+  cg.set_attr("floor_wall_index", std::int64_t{cg::Contact::floor_wall});
   cg.write("i", std::span<const std::int64_t>(ci), {mc});
   cg.write("j", std::span<const std::int64_t>(cj), {mc});
   cg.write("force", force, {mc, 3});
   cg.write("contact_point", point, {mc, 3});
 }
 
-Frame read_frame(const h5::Group& root, const std::string& name, double length, double time,
+cg::Frame read_frame(const h5::Group& root, const std::string& name, double length, double time,
                  double mass) {
   const h5::Group g = root.open_group("dem/frames/" + name);
-  Frame f;
+  cg::Frame f;
   f.t = g.attr_double("time") / time;
   f.area = g.attr_double("area") / (length * length);
   if (g.has_attr("length_x")) f.length_x = g.attr_double("length_x") / length;
@@ -99,7 +99,7 @@ Frame read_frame(const h5::Group& root, const std::string& name, double length, 
       throw IoError(g.file_path(), c.path(), "contact arrays of different lengths");
     f.contacts.resize(ci.size());
     for (std::size_t k = 0; k < ci.size(); ++k)
-      f.contacts[k] = Contact{static_cast<int>(ci[k]), static_cast<int>(cj[k]), force[k], point[k]};
+      f.contacts[k] = cg::Contact{static_cast<int>(ci[k]), static_cast<int>(cj[k]), force[k], point[k]};
   }
   return f;
 }

@@ -27,7 +27,7 @@ namespace sift::coupling {
 namespace {
 
 // The end of the last window: frames after it are read (and checked) but not sampled.
-double last_window_end(const CgParams& p) {
+double last_window_end(const cg::CgParams& p) {
   double t = p.steady_t1 > p.steady_t0 ? p.steady_t1 : 0.0;
   for (const auto& w : cg::make_windows(p)) t = std::max(t, w.t1);
   return t;
@@ -61,7 +61,7 @@ void check_windows_sampled(cg::CgAccumulator& acc, const Case& c, const std::str
 
 // A stored frame as `sift run` writes it: finite particles, contacts naming particles of the
 // frame, times increasing. Anything else is refused, naming the frame and the particle.
-void check_stored_frame(const Frame& f, const std::string& run_file, const std::string& name,
+void check_stored_frame(const cg::Frame& f, const std::string& run_file, const std::string& name,
                         double previous_t) {
   const std::string where = "/dem/frames/" + name;
   if (!std::isfinite(f.t) || !(f.t > previous_t))
@@ -70,7 +70,7 @@ void check_stored_frame(const Frame& f, const std::string& run_file, const std::
   for (std::size_t k = 0; k < f.size(); ++k)
     if (!f.position[k].allFinite() || !f.velocity[k].allFinite() || !std::isfinite(f.radius[k]) ||
         !std::isfinite(f.mass[k]) || !(f.radius[k] > 0.0) || !(f.mass[k] >= 0.0) ||
-        f.species[k] < small || f.species[k] > base)
+        f.species[k] < cg::small || f.species[k] > cg::base)
       throw IoError(run_file, where,
                     fmt::format("particle {}: position ({}, {}, {}), velocity ({}, {}, {}), "
                                 "radius {}, mass {}, species {}: not a finite particle",
@@ -79,8 +79,8 @@ void check_stored_frame(const Frame& f, const std::string& run_file, const std::
                                 f.radius[k], f.mass[k], f.species[k]));
   const auto n = static_cast<long>(f.size());
   for (std::size_t k = 0; k < f.contacts.size(); ++k) {
-    const Contact& ct = f.contacts[k];
-    if (ct.i < 0 || ct.i >= n || (ct.j >= n || (ct.j < 0 && ct.j != Contact::floor_wall)) ||
+    const cg::Contact& ct = f.contacts[k];
+    if (ct.i < 0 || ct.i >= n || (ct.j >= n || (ct.j < 0 && ct.j != cg::Contact::floor_wall)) ||
         !ct.force.allFinite() || !ct.point.allFinite())
       throw IoError(run_file, where + "/contacts",
                     fmt::format("contact {} (particles {} and {} of {}) is not a contact of this "
@@ -125,7 +125,7 @@ int run_cg_job(const std::string& run_file, const std::vector<std::string>& sets
     if (!src.exists("dem/frames/" + names[k] + "/contacts"))
       throw IoError(run_file, "/dem/frames/" + names[k] + "/contacts",
                     "frame has no contacts (run with output.contacts = true)");
-    const Frame f = read_frame(src, names[k], c.units.length(), c.units.time(), c.units.mass());
+    const cg::Frame f = read_frame(src, names[k], c.units.length(), c.units.time(), c.units.mass());
     check_stored_frame(f, run_file, names[k], previous_t);
     previous_t = f.t;
     if (acc.wants(f.t)) {
@@ -174,7 +174,7 @@ int run_cg_from_job(const ForeignRun& run, const JobOptions& o) {
   RawFrame raw;
   while (source->next(raw)) {
     // Converted (and so checked) even when not sampled: a bad frame is reported wherever it is.
-    const Frame f = to_frame(raw, setup.io, g_dir);
+    const cg::Frame f = to_frame(raw, setup.io, g_dir);
     ++frames;
     if (acc.wants(f.t)) {
       acc.add(f);

@@ -165,7 +165,7 @@ DemRecord run_sift_dem(const Case& c, const JobOptions& o, RunFile& out, cg::CgA
   };
   try {
     SignalGuard signals;
-    Frame sample;  // reused: a warm Frame allocates nothing
+    cg::Frame sample;  // reused: a warm cg::Frame allocates nothing
     while (engine.time() < t_end - 0.5 * dt) {
       long long n = 1;
       while (!needs_host(engine.step_count() + n)) ++n;
@@ -192,7 +192,7 @@ DemRecord run_sift_dem(const Case& c, const JobOptions& o, RunFile& out, cg::CgA
       }
       if (c.output.frames_interval > 0 &&
           t >= loop.next_frame * c.output.frames_interval - 0.5 * dt) {
-        const Frame f = engine_frame(engine, c.output.contacts);
+        const cg::Frame f = engine_frame(engine, c.output.contacts);
         write_frame(root, loop.next_frame, f, engine.angular_velocities(), c.output.contacts,
                     c.units.length(), c.units.time(), c.units.mass());
         ++loop.next_frame;

@@ -31,7 +31,7 @@ namespace {
 // sift's scaled ones; the time is step x dt, bit for bit as sift's engine counts it.
 interop::InteropConfig reader_config(const Case& c, const dem::Scene& scene) {
   interop::InteropConfig io;
-  io.species = {{1, small}, {2, large}, {3, base}};
+  io.species = {{1, cg::small}, {2, cg::large}, {3, cg::base}};
   io.density[-1] = 6.0 / std::numbers::pi;
   io.time_step = c.dem.time_step;
   io.length_x = scene.length;
@@ -41,12 +41,12 @@ interop::InteropConfig reader_config(const Case& c, const dem::Scene& scene) {
 }
 
 // The largest overlap of a frame relative to the smaller diameter (pairs and floor wall).
-double frame_overlap(const Frame& f) {
+double frame_overlap(const cg::Frame& f) {
   double worst = 0.0;
-  for (const Contact& k : f.contacts) {
+  for (const cg::Contact& k : f.contacts) {
     const double ai = f.radius[k.i];
     double delta, dmin;
-    if (k.j == Contact::floor_wall) {
+    if (k.j == cg::Contact::floor_wall) {
       delta = ai - f.position[k.i].z();
       dmin = 2.0 * ai;
     } else {
@@ -173,7 +173,7 @@ DemRecord run_dem(const Case& c, const RunOptions& o, cg::CgAccumulator& acc,
   rec.first_step = at.step;
   for (int s : scene.species) (s == dem::base ? rec.n_base : rec.n_flow)++;
 
-  Frame frame;
+  cg::Frame frame;
   try {
     while (at.step < total) {
       const long long next = std::min(total, (at.step / seg + 1) * seg);

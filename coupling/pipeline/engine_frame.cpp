@@ -4,7 +4,7 @@
 
 namespace sift::coupling {
 
-void engine_frame(const dem::Engine& engine, Frame& f, bool with_contacts) {
+void engine_frame(const dem::Engine& engine, cg::Frame& f, bool with_contacts) {
   f.t = engine.time();
   f.length_x = engine.length();
   f.length_y = engine.width();
@@ -37,14 +37,14 @@ void engine_frame(const dem::Engine& engine, Frame& f, bool with_contacts) {
     engine.for_each_contact([&](int i, int j, const Eigen::Vector3d& force,
                                 const Eigen::Vector3d& point) {
       const Eigen::Vector3d at(wrap(point.x(), L), wrap(point.y(), W), point.z());
-      f.contacts.push_back(Contact{i, j == dem::Engine::floor_wall_id ? Contact::floor_wall : j,
+      f.contacts.push_back(cg::Contact{i, j == dem::Engine::floor_wall_id ? cg::Contact::floor_wall : j,
                                    force, at});
     });
   }
 }
 
-Frame engine_frame(const dem::Engine& engine, bool with_contacts) {
-  Frame f;
+cg::Frame engine_frame(const dem::Engine& engine, bool with_contacts) {
+  cg::Frame f;
   engine_frame(engine, f, with_contacts);
   return f;
 }

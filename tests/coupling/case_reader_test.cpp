@@ -59,7 +59,7 @@ TEST_CASE("overrides (--set) are validated like the file", "[case]") {
   const auto c = read_case_text("[dem]\nangle = 20.0\n", "a.toml",
                                 {"dem.angle=30", "cg.kernel=gauss", "pde.output_times=[0.1, 0.2]"});
   CHECK(c.dem.angle_deg == 30.0);
-  CHECK(c.cg.kernel == sift::coupling::KernelKind::gauss);
+  CHECK(c.cg.kernel == sift::cg::KernelKind::gauss);
   CHECK(c.pde.output_times == std::vector<double>{0.1, 0.2});
   CHECK_THROWS_AS(read_case_text("", "a.toml", {"dem.angle=95"}), ConfigError);
   CHECK_THROWS_AS(read_case_text("", "a.toml", {"cg.kernal=gauss"}), ConfigError);

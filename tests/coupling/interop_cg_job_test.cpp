@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "coupling/cg_test_frames.hpp"
+#include "cg/cg_test_frames.hpp"
 #include "coupling/interop_test_files.hpp"
 #include "sift/coupling/case/case_reader.hpp"
 #include "sift/coupling/interop/interop_job.hpp"
@@ -17,6 +17,8 @@
 
 namespace fs = std::filesystem;
 using namespace sift::coupling;
+namespace cg = sift::cg;
+using namespace sift::cg;
 
 TEST_CASE("interop: sift cg --from mercurydpm gives the /cg of sift cg on the same frames in HDF5",
           "[interop]") {

@@ -7,17 +7,19 @@
 #include <filesystem>
 #include <map>
 
-#include "coupling/cg_test_frames.hpp"
+#include "cg/cg_test_frames.hpp"
 #include "coupling/interop_test_files.hpp"
-#include "sift/coupling/cg/fields.hpp"
+#include "sift/cg/fields.hpp"
 #include "sift/coupling/interop/frame_source.hpp"
 #include "sift/coupling/io/frames_writer.hpp"
 #include "sift/error.hpp"
 
 namespace fs = std::filesystem;
 using namespace sift::coupling;
+namespace cg = sift::cg;
+using namespace sift::cg;
 using namespace sift::coupling::interop;
-using sift::coupling::cg::testing::random_frame;
+using sift::cg::testing::random_frame;
 
 namespace {
 
@@ -154,8 +156,8 @@ TEST_CASE("interop: MercuryDPM .data/.fstat frames read back exactly, each conta
   const Frame f0 = random_frame(11), f1 = later(f0, 0.5);
   REQUIRE(std::count_if(f0.contacts.begin(), f0.contacts.end(),
                         [](const Contact& c) { return c.j == Contact::floor_wall; }) > 0);
-  testing::append_mercurydpm((dir / "chute").string(), f0);
-  testing::append_mercurydpm((dir / "chute").string(), f1);
+  interop::testing::append_mercurydpm((dir / "chute").string(), f0);
+  interop::testing::append_mercurydpm((dir / "chute").string(), f1);
   const auto src = open_mercurydpm((dir / "chute.data").string());
   const auto got = read_all(*src, mercury_config(), g_dir);
   REQUIRE(got.size() == 2);
@@ -178,8 +180,8 @@ TEST_CASE("interop: the floor wall's forces from the LAMMPS particle dump (v_wal
   REQUIRE(std::count_if(f0.contacts.begin(), f0.contacts.end(),
                         [](const Contact& c) { return c.j == Contact::floor_wall; }) > 0);
   const std::string atoms = (dir / "atoms.dump").string(), pairs = (dir / "pairs.dump").string();
-  testing::append_lammps_atoms(atoms, f0, 0, true, true);
-  testing::append_lammps_contacts(pairs, f0, 0);
+  interop::testing::append_lammps_atoms(atoms, f0, 0, true, true);
+  interop::testing::append_lammps_contacts(pairs, f0, 0);
   const InteropConfig io = lammps_config();
   const auto got = read_all(*open_lammps(Format::lammps, {atoms}, {pairs}, io), io, g_dir);
   REQUIRE(got.size() == 1);
@@ -194,10 +196,10 @@ TEST_CASE("interop: LAMMPS dump custom + dump local read back, contact points fr
   const Frame f0 = without_wall_contacts(random_frame(12)), f1 = later(f0, 0.5);
   const std::string atoms = (dir / "atoms.dump").string(), pairs = (dir / "pairs.dump").string();
   SECTION("with ITEM: TIME") {
-    testing::append_lammps_atoms(atoms, f0, 0, true);
-    testing::append_lammps_atoms(atoms, f1, 500, true);
-    testing::append_lammps_contacts(pairs, f0, 0);
-    testing::append_lammps_contacts(pairs, f1, 500);
+    interop::testing::append_lammps_atoms(atoms, f0, 0, true);
+    interop::testing::append_lammps_atoms(atoms, f1, 500, true);
+    interop::testing::append_lammps_contacts(pairs, f0, 0);
+    interop::testing::append_lammps_contacts(pairs, f1, 500);
     const InteropConfig io = lammps_config();
     const auto got = read_all(*open_lammps(Format::lammps, {atoms}, {pairs}, io), io, g_dir);
     REQUIRE(got.size() == 2);
@@ -209,10 +211,10 @@ TEST_CASE("interop: LAMMPS dump custom + dump local read back, contact points fr
   SECTION("time from the step and interop.time_step, frames split over files") {
     const std::string atoms2 = (dir / "atoms2.dump").string(),
                       pairs2 = (dir / "pairs2.dump").string();
-    testing::append_lammps_atoms(atoms, f0, 0, false);
-    testing::append_lammps_atoms(atoms2, f1, 500, false);
-    testing::append_lammps_contacts(pairs, f0, 0);
-    testing::append_lammps_contacts(pairs2, f1, 500);
+    interop::testing::append_lammps_atoms(atoms, f0, 0, false);
+    interop::testing::append_lammps_atoms(atoms2, f1, 500, false);
+    interop::testing::append_lammps_contacts(pairs, f0, 0);
+    interop::testing::append_lammps_contacts(pairs2, f1, 500);
     InteropConfig io = lammps_config();
     io.time_step = 1e-3;
     const auto got =
@@ -230,8 +232,8 @@ TEST_CASE("interop: LIGGGHTS pair/gran/local in one or both orientations gives e
   const Frame f0 = without_wall_contacts(random_frame(13));
   const std::string atoms = (dir / "atoms.dump").string(), pairs = (dir / "pairs.dump").string();
   const bool both = GENERATE(false, true);
-  testing::append_lammps_atoms(atoms, f0, 0, true);
-  testing::append_liggghts_contacts(pairs, f0, 0, both);
+  interop::testing::append_lammps_atoms(atoms, f0, 0, true);
+  interop::testing::append_liggghts_contacts(pairs, f0, 0, both);
   const InteropConfig io = lammps_config();
   const auto got = read_all(*open_lammps(Format::liggghts, {atoms}, {pairs}, io), io, g_dir);
   REQUIRE(got.size() == 1);
@@ -257,7 +259,7 @@ TEST_CASE("interop: SI files become sift's scaled units", "[interop]") {
     c.point *= L;
     c.force *= M * L / (T * T);
   }
-  testing::append_mercurydpm((dir / "si").string(), si);
+  interop::testing::append_mercurydpm((dir / "si").string(), si);
   InteropConfig io = mercury_config();
   io.d_s = d_s;
   io.gravity = g;
@@ -279,7 +281,7 @@ TEST_CASE("interop: the fixed-particle rule makes particles below a height base 
           "[interop]") {
   const fs::path dir = scratch("fixed");
   const Frame f = random_frame(15);
-  testing::append_mercurydpm((dir / "run").string(), f);
+  interop::testing::append_mercurydpm((dir / "run").string(), f);
   // File species 2 (the base) declared "small": only the height rule can make them base.
   InteropConfig io = mercury_config();
   io.species[2] = small;
@@ -293,7 +295,7 @@ TEST_CASE("interop: the fixed-particle rule makes particles below a height base 
 TEST_CASE("interop: unknown species and truncated frames name the file and line", "[interop]") {
   const fs::path dir = scratch("bad");
   const Frame f = random_frame(16, 20, 4);
-  testing::append_mercurydpm((dir / "run").string(), f);
+  interop::testing::append_mercurydpm((dir / "run").string(), f);
   InteropConfig io = mercury_config();
   io.species.erase(2);  // base particles (the first 4 lines after the header) unknown
   auto src = open_mercurydpm((dir / "run").string());

@@ -10,11 +10,11 @@
 #include <fstream>
 #include <string>
 
-#include "sift/coupling/cg/frame.hpp"
+#include "sift/cg/frame.hpp"
 
 namespace sift::coupling::interop::testing {
 
-inline Eigen::Vector3d nearest_image(const Frame& f, Eigen::Vector3d d) {
+inline Eigen::Vector3d nearest_image(const cg::Frame& f, Eigen::Vector3d d) {
   if (f.length_x > 0) d.x() -= f.length_x * std::round(d.x() / f.length_x);
   if (f.length_y > 0) d.y() -= f.length_y * std::round(d.y() / f.length_y);
   return d;
@@ -35,9 +35,9 @@ struct NormalSplit {
   Eigen::Vector3d n, t;
   double fn, ft;
 };
-inline NormalSplit split_force(const Frame& f, const Contact& c) {
+inline NormalSplit split_force(const cg::Frame& f, const cg::Contact& c) {
   NormalSplit s;
-  s.n = c.j == Contact::floor_wall
+  s.n = c.j == cg::Contact::floor_wall
             ? Eigen::Vector3d(0, 0, 1)
             : nearest_image(f, f.position[c.i] - f.position[c.j]).normalized();
   s.fn = c.force.dot(s.n);
@@ -49,7 +49,7 @@ inline NormalSplit split_force(const Frame& f, const Contact& c) {
 
 // MercuryDPM NAME.data + NAME.fstat, appending one frame. Particle pairs in both orientations,
 // as MercuryDPM writes them; walls once with j = -1.
-inline void append_mercurydpm(const std::string& stem, const Frame& f) {
+inline void append_mercurydpm(const std::string& stem, const cg::Frame& f) {
   std::ofstream data(stem + ".data", std::ios::app), fstat(stem + ".fstat", std::ios::app);
   data << f.size() << " " << g17(f.t) << " 0 0 -1 " << g17(f.length_x) << " " << g17(f.length_y)
        << " 20\n";
@@ -58,7 +58,7 @@ inline void append_mercurydpm(const std::string& stem, const Frame& f) {
          << " 0 0 0 0 0 0 " << f.species[i] << "\n";
   fstat << "# " << g17(f.t) << " 1\n# 0 0 -1 " << g17(f.length_x) << " " << g17(f.length_y)
         << " 20\n# 0.5 0.75 0 0 0 0\n";
-  for (const Contact& c : f.contacts) {
+  for (const cg::Contact& c : f.contacts) {
     const NormalSplit s = split_force(f, c);
     auto line = [&](int i, int j, double sign) {
       fstat << g17(f.t) << " " << i << " " << j << " " << g17(c.point) << " 0.01 0 " << g17(s.fn)
@@ -66,7 +66,7 @@ inline void append_mercurydpm(const std::string& stem, const Frame& f) {
             << g17(Eigen::Vector3d(sign * s.t)) << "\n";
     };
     line(c.i, c.j, 1.0);
-    if (c.j != Contact::floor_wall) line(c.j, c.i, -1.0);
+    if (c.j != cg::Contact::floor_wall) line(c.j, c.i, -1.0);
   }
 }
 
@@ -76,7 +76,7 @@ inline int lammps_type(int species) { return species + 1; }
 // reverse order, so that ids, not lines, must identify them), with ITEM: TIME if with_time.
 // With wall_columns, the floor wall's force on each atom as sift's LAMMPS deck dumps it
 // (v_wall_fx v_wall_fy v_wall_fz; zero without a wall contact).
-inline void append_lammps_atoms(const std::string& path, const Frame& f, long step,
+inline void append_lammps_atoms(const std::string& path, const cg::Frame& f, long step,
                                 bool with_time, bool wall_columns = false) {
   std::ofstream o(path, std::ios::app);
   if (with_time) o << "ITEM: TIME\n" << g17(f.t) << "\n";
@@ -86,8 +86,8 @@ inline void append_lammps_atoms(const std::string& path, const Frame& f, long st
     << "\n-1 20\nITEM: ATOMS id type x y z vx vy vz omegax omegay omegaz radius"
     << (wall_columns ? " v_wall_fx v_wall_fy v_wall_fz" : "") << "\n";
   std::vector<Eigen::Vector3d> wall(f.size(), Eigen::Vector3d::Zero());
-  for (const Contact& c : f.contacts)
-    if (c.j == Contact::floor_wall) wall[c.i] = c.force;
+  for (const cg::Contact& c : f.contacts)
+    if (c.j == cg::Contact::floor_wall) wall[c.i] = c.force;
   for (std::size_t k = f.size(); k-- > 0;) {
     o << k + 1 << " " << lammps_type(f.species[k]) << " " << g17(f.position[k]) << " "
       << g17(f.velocity[k]) << " 0 0 0 " << g17(f.radius[k]);
@@ -99,9 +99,9 @@ inline void append_lammps_atoms(const std::string& path, const Frame& f, long st
 // LAMMPS `dump local` of property/local patom1 patom2 + pair/local dist force fx fy fz p1 p2 p3
 // p4 p10 p11 p12: each pair once (as LAMMPS's half neighbour list has it). Wall contacts go to
 // the particle dump (append_lammps_atoms with wall_columns), not here.
-inline void append_lammps_contacts(const std::string& path, const Frame& f, long step) {
+inline void append_lammps_contacts(const std::string& path, const cg::Frame& f, long step) {
   std::size_t pairs = 0;
-  for (const Contact& c : f.contacts) pairs += c.j != Contact::floor_wall;
+  for (const cg::Contact& c : f.contacts) pairs += c.j != cg::Contact::floor_wall;
   std::ofstream o(path, std::ios::app);
   o << "ITEM: TIMESTEP\n"
     << step << "\nITEM: NUMBER OF ENTRIES\n"
@@ -109,8 +109,8 @@ inline void append_lammps_contacts(const std::string& path, const Frame& f, long
     << g17(f.length_y)
     << "\n-1 20\nITEM: ENTRIES c_P[1] c_P[2] c_F[1] c_F[2] c_F[3] c_F[4] c_F[5] c_F[6] c_F[7] "
        "c_F[8] c_F[9] c_F[10] c_F[11] c_F[12]\n";
-  for (const Contact& c : f.contacts) {
-    if (c.j == Contact::floor_wall) continue;
+  for (const cg::Contact& c : f.contacts) {
+    if (c.j == cg::Contact::floor_wall) continue;
     const Eigen::Vector3d d = nearest_image(f, f.position[c.i] - f.position[c.j]);
     const NormalSplit s = split_force(f, c);
     const Eigen::Vector3d fn = s.fn * s.n, ft = c.force - fn;
@@ -121,7 +121,7 @@ inline void append_lammps_contacts(const std::string& path, const Frame& f, long
 
 // LIGGGHTS `dump local` of pair/gran/local id pos force force_normal force_tangential
 // contactPoint delta (22 columns); pairs listed in both orientations when both_ways.
-inline void append_liggghts_contacts(const std::string& path, const Frame& f, long step,
+inline void append_liggghts_contacts(const std::string& path, const cg::Frame& f, long step,
                                      bool both_ways) {
   std::ofstream o(path, std::ios::app);
   const std::size_t m = f.contacts.size() * (both_ways ? 2 : 1);
@@ -131,7 +131,7 @@ inline void append_liggghts_contacts(const std::string& path, const Frame& f, lo
     << "\n-1 20\nITEM: ENTRIES";
   for (int k = 1; k <= 22; ++k) o << " c_C[" << k << "]";
   o << "\n";
-  for (const Contact& c : f.contacts) {
+  for (const cg::Contact& c : f.contacts) {
     const NormalSplit s = split_force(f, c);
     auto line = [&](int i, int j, double sign) {
       const Eigen::Vector3d force = sign * c.force, fn = sign * s.fn * s.n;

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "sift/continuum/pde_params.hpp"
-#include "sift/coupling/cg_params.hpp"
+#include "sift/cg/cg_params.hpp"
 #include "sift/dem/dem_params.hpp"
 
 namespace sift::coupling {
@@ -77,7 +77,7 @@ struct Case {
   Units units;
   DemEngine engine = DemEngine::sift;
   dem::DemParams dem;
-  CgParams cg;
+  cg::CgParams cg;
   continuum::PdeParams pde;
   OutputParams output;
   VerifyParams verify;

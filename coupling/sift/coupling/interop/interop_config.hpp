@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "sift/coupling/case/case.hpp"
-#include "sift/coupling/cg/frame.hpp"
+#include "sift/cg/frame.hpp"
 
 namespace sift::coupling::interop {
 

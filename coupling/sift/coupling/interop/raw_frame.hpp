@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "sift/coupling/cg/frame.hpp"
+#include "sift/cg/frame.hpp"
 #include "sift/coupling/interop/interop_config.hpp"
 
 namespace sift::coupling::interop {
@@ -53,6 +53,6 @@ struct RawFrame {
 // force on i from j, contact points computed where the file has none. gravity_dir is the unit
 // vector of g in the files' frame. Throws ConfigError naming file:line for an unknown species, a
 // contact with an unknown particle, or a non-positive radius.
-Frame to_frame(const RawFrame& raw, const InteropConfig& io, const Eigen::Vector3d& gravity_dir);
+cg::Frame to_frame(const RawFrame& raw, const InteropConfig& io, const Eigen::Vector3d& gravity_dir);
 
 }  // namespace sift::coupling::interop

@@ -6,12 +6,12 @@
 #include <vector>
 
 #include "sift/coupling/case/case.hpp"
-#include "sift/coupling/cg/accumulator.hpp"
+#include "sift/cg/accumulator.hpp"
 #include "sift/h5/h5.hpp"
 
 namespace sift::coupling {
 
-void write_cg_group(const h5::Group& root, const CgParams& params, const Units& units,
+void write_cg_group(const h5::Group& root, const cg::CgParams& params, const Units& units,
                     const std::vector<cg::CgWindowResult>& windows);
 
 // Unit scale of a /cg field by its name (rho..., velocity..., ...stress..., beta..., phi...).

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "sift/coupling/cg/frame.hpp"
+#include "sift/cg/frame.hpp"
 #include "sift/h5/h5.hpp"
 
 namespace sift::coupling {
@@ -16,11 +16,11 @@ std::string frame_name(long index);  // "000042"
 
 // omega may be empty (written as zeros). Lengths, velocities and times are scaled by `length`
 // and `time` (1 for a scaled case) on the way out and back in.
-void write_frame(const h5::Group& root, long index, const Frame& f,
+void write_frame(const h5::Group& root, long index, const cg::Frame& f,
                  const std::vector<Eigen::Vector3d>& omega, bool with_contacts,
                  double length = 1.0, double time = 1.0, double mass = 1.0);
 
-Frame read_frame(const h5::Group& root, const std::string& name, double length = 1.0,
+cg::Frame read_frame(const h5::Group& root, const std::string& name, double length = 1.0,
                  double time = 1.0, double mass = 1.0);
 std::vector<std::string> frame_names(const h5::Group& root);  // sorted
 

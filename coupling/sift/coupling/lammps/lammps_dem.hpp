@@ -8,7 +8,7 @@
 #include <string>
 
 #include "sift/coupling/case/case.hpp"
-#include "sift/coupling/cg/accumulator.hpp"
+#include "sift/cg/accumulator.hpp"
 #include "sift/coupling/pipeline/dem_record.hpp"
 #include "sift/coupling/pipeline/overlap_record.hpp"
 

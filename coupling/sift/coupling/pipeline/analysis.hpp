@@ -16,8 +16,8 @@
 
 #include "sift/continuum/solve.hpp"
 #include "sift/coupling/case/case.hpp"
-#include "sift/coupling/cg/accumulator.hpp"
-#include "sift/coupling/fit/segregation_fit.hpp"
+#include "sift/cg/accumulator.hpp"
+#include "sift/fit/segregation_fit.hpp"
 
 namespace sift::coupling {
 

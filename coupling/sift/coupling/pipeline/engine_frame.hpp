@@ -1,17 +1,17 @@
 #pragma once
-// The coarse-graining's view of sift's own DEM engine: one Frame from the current state, with
+// The coarse-graining's view of sift's own DEM engine: one cg::Frame from the current state, with
 // every contact (flowing, base and floor wall) listed once. The engine must record contacts
 // (Engine::set_record_contacts(true)) for the step before.
-#include "sift/coupling/cg/frame.hpp"
+#include "sift/cg/frame.hpp"
 #include "sift/dem/engine.hpp"
 
 namespace sift::coupling {
 
-Frame engine_frame(const dem::Engine& engine, bool with_contacts = true);
+cg::Frame engine_frame(const dem::Engine& engine, bool with_contacts = true);
 
-// The same into an existing Frame, reusing its buffers: the DEM loop builds one Frame per CG
-// sample, and a warm Frame then allocates nothing (the contact list alone is about 1.4 MB on the
+// The same into an existing cg::Frame, reusing its buffers: the DEM loop builds one cg::Frame per CG
+// sample, and a warm cg::Frame then allocates nothing (the contact list alone is about 1.4 MB on the
 // paper scene).
-void engine_frame(const dem::Engine& engine, Frame& out, bool with_contacts = true);
+void engine_frame(const dem::Engine& engine, cg::Frame& out, bool with_contacts = true);
 
 }  // namespace sift::coupling

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "sift/coupling/case/case.hpp"
-#include "sift/coupling/cg/accumulator.hpp"
+#include "sift/cg/accumulator.hpp"
 #include "sift/dem/engine.hpp"
 #include "sift/h5/h5.hpp"
 
