@@ -15,13 +15,29 @@
 #include <numeric>
 
 #include "sift/continuum/solve.hpp"
+#include "sift/coupling/pipeline/q_routes.hpp"
+#include "sift/coupling/pipeline/verdict.hpp"
 
 namespace sift::coupling {
 
 namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+// Profiles are compared on this many cells of [0, h] (and the PDE solved on as many, unless the
+// case gives pde.cells).
 constexpr int compare_cells = 100;
+// Segregation is "90%" when the index S reaches this fraction of its steady value.
+constexpr double segregated_fraction = 0.9;
+// The pooled eq. 9 and w_rel routes use at least this many windows after t_e.
+constexpr std::size_t min_pooled = 2;
+// The centre-of-mass route fits at least this many windows, until this fraction of S.
+constexpr std::size_t min_rise_points = 3;
+constexpr double rise_fraction = 0.5;
+// The least-squares PDE fit: iterations and GSL's step, gradient and function tolerances.
+constexpr std::size_t pde_fit_iterations = 40;
+constexpr double pde_fit_xtol = 1e-6, pde_fit_gtol = 1e-8, pde_fit_ftol = 1e-8;
+// Its starting diffusivity: Peclet number q h / D.
+constexpr double pde_fit_start_peclet = 10.0;
 
 double mean_of(std::span<const double> v) {
   return v.empty() ? nan : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
@@ -55,7 +71,7 @@ double centre_of_mass(std::span<const double> phi, double h) {
 
 // First time the segregation index reaches 90% of `reference`, linearly interpolated.
 double time_to_90(const std::vector<double>& t, const std::vector<double>& S, double reference) {
-  const double level = 0.9 * reference;
+  const double level = segregated_fraction * reference;
   for (std::size_t k = 0; k < t.size(); ++k) {
     if (S[k] >= level) {
       if (k == 0) return t[0];
@@ -176,12 +192,13 @@ void fit_pde(const Case& c, double h, const std::vector<double>& phi0,
   const std::unique_ptr<gsl_multifit_nlinear_workspace, GslWorkspaceFree> w(
       gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &params, n, p));
   if (!w) return;
-  double x0[2] = {std::log(q0), std::log(q0 * h / 10.0)};
+  double x0[2] = {std::log(q0), std::log(q0 * h / pde_fit_start_peclet)};
   gsl_vector_view xv = gsl_vector_view_array(x0, p);
   int info = 0;
   int status = gsl_multifit_nlinear_init(&xv.vector, &fdf, w.get());
   if (status == GSL_SUCCESS)
-    status = gsl_multifit_nlinear_driver(40, 1e-6, 1e-8, 1e-8, nullptr, nullptr, &info, w.get());
+    status = gsl_multifit_nlinear_driver(pde_fit_iterations, pde_fit_xtol, pde_fit_gtol,
+                                         pde_fit_ftol, nullptr, nullptr, &info, w.get());
   if (status == GSL_SUCCESS || status == GSL_EMAXITER) {
     const gsl_vector* x = gsl_multifit_nlinear_position(w.get());
     out.q_pde = std::exp(gsl_vector_get(x, 0));
@@ -204,15 +221,6 @@ void fit_pde(const Case& c, double h, const std::vector<double>& phi0,
 }
 
 }  // namespace
-
-std::string flow_state_name(FlowState s) {
-  switch (s) {
-    case FlowState::steady: return "steady";
-    case FlowState::accelerating: return "accelerating";
-    case FlowState::arrested: return "arrested";
-  }
-  return "?";
-}
 
 std::vector<double> normalised_profile(const cg::CgFields& f, const fit::FlowDepth& d, int cells) {
   std::vector<double> out(cells, nan);
@@ -246,46 +254,15 @@ Analysis analyse(const Case& c, const std::vector<cg::CgWindowResult>& windows, 
     }
   }
   const std::size_t n = a.transient.size();
-  if (n < 4) {
-    a.state_reason = fmt::format("only {} transient windows with samples; need at least 4", n);
-    a.state = FlowState::arrested;
-    return a;
-  }
 
-  // Flow state from the mean downslope velocity: the last quarter of the windows against the
-  // quarter before it.
+  // Step 1: the state of the flow.
   std::vector<double> u;
   for (const auto& f : a.transient) u.push_back(f.value.u_mean);
-  const std::size_t q4 = std::max<std::size_t>(1, n / 4);
-  const double u_last = mean_of(std::span(u).last(q4));
-  const double u_before = mean_of(std::span(u).subspan(n - 2 * q4, q4));
-  if (!(u_last > 0.05)) {
-    a.state = FlowState::arrested;
-    a.state_reason = fmt::format("mean velocity {:.3g} sqrt(g d_s) at the end: the flow stopped", u_last);
-    return a;
-  }
-  if ((u_last - u_before) / u_last > 0.05) {
-    a.state = FlowState::accelerating;
-    a.state_reason = fmt::format(
-        "mean velocity still rising: {:.3g} -> {:.3g} sqrt(g d_s) over the last windows",
-        u_before, u_last);
-    return a;
-  }
-  a.state = FlowState::steady;
-  a.state_reason = fmt::format("mean velocity {:.3g} sqrt(g d_s), changing {:.1f}% at the end",
-                               u_last, 100 * (u_last - u_before) / u_last);
-  for (std::size_t k = 0; k < n; ++k) {
-    if (u[k] >= 0.9 * u_last) {
-      a.equilibrated = static_cast<int>(k);
-      break;
-    }
-  }
-  // The PDE needs a state to start from and at least two later windows to compare with.
-  if (a.equilibrated < 0 || a.equilibrated + 2 >= static_cast<int>(n)) {
-    a.state = FlowState::accelerating;
-    a.state_reason = "the flow equilibrates too late to leave windows for the comparison";
-    return a;
-  }
+  const FlowStateResult flow = classify_flow(u);
+  a.state = flow.state;
+  a.state_reason = flow.reason;
+  if (flow.state != FlowState::steady) return a;
+  a.equilibrated = flow.equilibrated;
   const std::size_t e = static_cast<std::size_t>(a.equilibrated);
   auto mid = [&](std::size_t k) { return 0.5 * (a.transient[k].t0 + a.transient[k].t1); };
   a.t_e = mid(e);
@@ -294,7 +271,7 @@ Analysis analyse(const Case& c, const std::vector<cg::CgWindowResult>& windows, 
     return a;
   }
 
-  // DEM profiles on the flow's own depth, from t_e on.
+  // Step 2: DEM profiles on the flow's own depth, from t_e on.
   Comparison cmp;
   std::vector<double> depths;
   for (std::size_t k = e; k < n; ++k) depths.push_back(a.transient[k].value.depth.h());
@@ -315,81 +292,42 @@ Analysis analyse(const Case& c, const std::vector<cg::CgWindowResult>& windows, 
   }
   cmp.t90_dem = time_to_90(cmp.t, S_dem, S_ref);
 
-  // q by eq. 9 from B and c pooled over the windows between t_e and 90% segregation, where the
-  // relative velocities still carry the segregation flux; the jackknife over those windows
-  // gives the error. The same windows give q from w_l - w = q <phi_s>_l directly.
+  // Step 3, q without the PDE. Eq. 9 from B and c pooled over the windows between t_e and 90%
+  // segregation, where the relative velocities still carry the segregation flux (at least
+  // min_pooled windows); the same windows give q from w_l - w = q <phi_s>_l directly.
   {
     std::vector<const fit::SegregationFit*> use;
     for (std::size_t k = e; k < n; ++k) {
-      if (std::isfinite(cmp.t90_dem) && mid(k) > cmp.t90_dem && use.size() >= 2) break;
+      if (std::isfinite(cmp.t90_dem) && mid(k) > cmp.t90_dem && use.size() >= min_pooled) break;
       const auto& v = a.transient[k].value;
       if (std::isfinite(v.B_num) && std::isfinite(v.c_num) && std::isfinite(v.w_rel)) use.push_back(&v);
     }
-    auto pooled = [&](std::size_t skip) {
-      double bn = 0, bd = 0, cn = 0, cd = 0, w = 0, ps = 0;
-      for (std::size_t k = 0; k < use.size(); ++k) {
-        if (k == skip) continue;
-        bn += use[k]->B_num;
-        bd += use[k]->B_den;
-        cn += use[k]->c_num;
-        cd += use[k]->c_den;
-        w += use[k]->w_rel;
-        ps += use[k]->phi_s_large;
-      }
-      const double B = bn / bd, cc = cn / cd;
-      return std::array<double, 4>{B, cc, B / cc * g_normal, w / ps};
-    };
-    if (!use.empty()) {
-      const auto all = pooled(use.size());
-      a.q.B_pooled = all[0];
-      a.q.c_pooled = all[1];
-      a.q.q_eq9 = all[2];
-      a.q.q_wrel = all[3];
-      if (use.size() >= 3) {
-        const double m = static_cast<double>(use.size());
-        std::vector<double> q9, qw;
-        for (std::size_t k = 0; k < use.size(); ++k) {
-          const auto j = pooled(k);
-          q9.push_back(j[2]);
-          qw.push_back(j[3]);
-        }
-        auto jackknife = [&](const std::vector<double>& v) {
-          const double mean = mean_of(v);
-          double ss = 0;
-          for (double x : v) ss += (x - mean) * (x - mean);
-          return std::sqrt((m - 1) / m * ss);
-        };
-        a.q.q_eq9_se = jackknife(q9);
-        a.q.q_wrel_se = jackknife(qw);
-      }
-    }
+    const PooledQ pq = pooled_q(use, g_normal);
+    a.q.B_pooled = pq.B;
+    a.q.c_pooled = pq.c;
+    a.q.q_eq9 = pq.q_eq9;
+    a.q.q_wrel = pq.q_wrel;
+    a.q.q_eq9_se = pq.q_eq9_se;
+    a.q.q_wrel_se = pq.q_wrel_se;
   }
-
-  // q from the initial rise of the large centre of mass: dz_l/dt = q phi_s0 (hyperbolic theory,
-  // homogeneous start), fitted over the early windows (until half of the segregation).
+  // The initial rise of the large centre of mass: dz_l/dt = q phi_s0 (hyperbolic theory,
+  // homogeneous start), fitted over the early windows (at least min_rise_points, until
+  // rise_fraction of the segregation).
   {
     std::vector<double> t, z;
     for (std::size_t k = e; k < n; ++k) {
-      if (t.size() >= 3 && S_dem[k - e] > 0.5 * S_ref) break;
+      if (t.size() >= min_rise_points && S_dem[k - e] > rise_fraction * S_ref) break;
       t.push_back(mid(k));
       z.push_back(a.transient[k].value.com_l);
     }
-    const double tm = mean_of(t), zm = mean_of(z);
-    double stt = 0, stz = 0;
-    for (std::size_t k = 0; k < t.size(); ++k) {
-      stt += (t[k] - tm) * (t[k] - tm);
-      stz += (t[k] - tm) * (z[k] - zm);
-    }
-    const double slope = stt > 0 ? stz / stt : nan;
-    double res = 0;
-    for (std::size_t k = 0; k < t.size(); ++k) res += std::pow(z[k] - zm - slope * (t[k] - tm), 2);
-    const double slope_se = t.size() > 2 ? std::sqrt(res / (t.size() - 2) / stt) : nan;
+    const LineFit line = fit_line(t, z);
     const double phi_s0 = 1 - a.transient[e].value.phi_l_mean;
-    a.q.q_com = slope / phi_s0;
-    a.q.q_com_se = slope_se / phi_s0;
+    a.q.q_com = line.slope / phi_s0;
+    a.q.q_com_se = line.slope_se / phi_s0;
   }
 
-  // Least-squares PDE fit, then the seeded PDE with the eq. 9 q (the seed paper's route).
+  // Least-squares PDE fit; step 4, the PDE seeded with the case's q route (eq. 9 by default,
+  // the seed paper's route).
   std::vector<double> times, target;
   for (std::size_t k = 1; k < cmp.t.size(); ++k) {
     times.push_back(cmp.t[k] - cmp.t[0]);
@@ -436,29 +374,13 @@ Analysis analyse(const Case& c, const std::vector<cg::CgWindowResult>& windows, 
   for (std::size_t k = e; k < n; ++k) w_rel.push_back(a.transient[k].value.w_rel);
   cmp.mean_w_rel = mean_of(w_rel);
 
-  std::vector<std::string> fails;
-  if (cmp.mean_l1 > c.verify.l1_max)
-    fails.push_back(fmt::format("mean L1 {:.3g} > verify.l1_max {:.3g}", cmp.mean_l1, c.verify.l1_max));
-  if (cmp.max_com_error > c.verify.com_max)
-    fails.push_back(fmt::format("centre-of-mass error {:.3g} h > verify.com_max {:.3g}",
-                                cmp.max_com_error, c.verify.com_max));
   cmp.rise_dem = cmp.com_dem.back() - cmp.com_dem.front();
   cmp.rise_pde = cmp.com_pde.back() - cmp.com_pde.front();
-  const double rise_error = std::abs(cmp.rise_pde - cmp.rise_dem) / std::abs(cmp.rise_dem);
-  if (!(rise_error <= c.verify.rise_max))
-    fails.push_back(fmt::format("centre-of-mass rise {:.3g} (PDE) against {:.3g} (DEM): relative "
-                                "error {:.2g} > verify.rise_max {:.3g}",
-                                cmp.rise_pde, cmp.rise_dem, rise_error, c.verify.rise_max));
-  const bool rose = cmp.rise_dem > 0;
-  if (c.verify.require_rise && !rose) fails.push_back("the large particles did not rise");
-  cmp.pass = fails.empty();
-  if (cmp.pass) {
-    cmp.verdict_reason = fmt::format("mean L1 {:.3g} <= {:.3g}, centre-of-mass error {:.3g} h <= {:.3g}",
-                                     cmp.mean_l1, c.verify.l1_max, cmp.max_com_error, c.verify.com_max);
-  } else {
-    for (std::size_t k = 0; k < fails.size(); ++k)
-      cmp.verdict_reason += (k ? "; " : "") + fails[k];
-  }
+
+  // Step 5: the verdict.
+  const Verdict v = judge({cmp.mean_l1, cmp.max_com_error, cmp.rise_dem, cmp.rise_pde}, c.verify);
+  cmp.pass = v.pass;
+  cmp.verdict_reason = v.reason;
   a.comparison = cmp;
   return a;
 }

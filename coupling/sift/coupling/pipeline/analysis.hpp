@@ -1,12 +1,17 @@
 #pragma once
-// From coarse-grained windows to the verification (DESIGN §4, §5; issue "pipeline"):
+// From coarse-grained windows to the verification (DESIGN §4, §5), as named steps, each in its
+// own file with its own tests where it is more than a formula:
 //   1. fits per window (fit/segregation_fit.hpp) and the state of the flow: steady, still
-//      accelerating, or arrested, from the mean downslope velocity; the equilibration time t_e;
-//   2. q by three routes: eq. 9 from the fitted B and c (pooled over the windows after t_e),
-//      the initial slope of the large particles' centre of mass (dz_l/dt = q phi_s0), and a
-//      nonlinear least-squares fit of the PDE to the DEM's phi_l(z, t) (q, and D);
-//   3. the PDE seeded with the eq. 9 q and the fitted D from the DEM profile at t_e, compared
-//      window by window: L1 distance, centres of mass, time to 90% segregation, a verdict.
+//      accelerating, or arrested, from the mean downslope velocity; the equilibration time t_e
+//      (classify_flow, flow_state.hpp);
+//   2. the DEM's profiles on the flow's depth from t_e on and the time to 90% segregation;
+//   3. q by the routes: eq. 9 from the fitted B and c and w_l - w = q <phi_s>_l (pooled over the
+//      windows from t_e to 90% segregation; pooled_q), the initial slope of the large particles'
+//      centre of mass (dz_l/dt = q phi_s0; fit_line, q_routes.hpp), and a nonlinear least-squares
+//      fit of the PDE to the DEM's phi_l(z, t) (q, and D);
+//   4. the PDE seeded with the case's q route and the fitted D from the DEM profile at t_e,
+//      compared window by window: L1 distance, centres of mass, time to 90% segregation;
+//   5. the verdict (judge, verdict.hpp).
 // Profiles are compared on the flow's own depth: each window's phi_l(z) is mapped from
 // [z_b, z_s] of that window onto [0, h] with h the mean depth after t_e.
 #include <limits>
@@ -17,12 +22,11 @@
 #include "sift/continuum/solve.hpp"
 #include "sift/coupling/case/case.hpp"
 #include "sift/cg/accumulator.hpp"
+#include "sift/coupling/pipeline/flow_state.hpp"
 #include "sift/fit/segregation_fit.hpp"
 
 namespace sift::coupling {
 
-enum class FlowState { steady, accelerating, arrested };
-std::string flow_state_name(FlowState s);
 
 // NaN where a route could not be evaluated.
 struct QRoutes {
