@@ -266,13 +266,7 @@ class FrameSampler {
   }
 
   Eigen::Vector3d branch(const Eigen::Vector3d& r, const Eigen::Vector3d& point) const {
-    Eigen::Vector3d b = r - point;
-    // |b| < a_i is far below half a period, so the wrap is needed only across the boundary.
-    if (f_.length_x > 0.0 && std::abs(b.x()) > 0.5 * f_.length_x)
-      b.x() -= f_.length_x * std::nearbyint(b.x() / f_.length_x);
-    if (f_.length_y > 0.0 && std::abs(b.y()) > 0.5 * f_.length_y)
-      b.y() -= f_.length_y * std::nearbyint(b.y() / f_.length_y);
-    return b;
+    return f_.nearest_image(r - point);
   }
 
   // The span of nodes a point term loops over: [k0, k0 + span_) covers every node where

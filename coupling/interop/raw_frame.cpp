@@ -125,9 +125,7 @@ cg::Frame to_frame(const RawFrame& raw, const InteropConfig& io, const Eigen::Ve
       // file's x_i - x_j must be that of the two particles it names: a row of one compute paired
       // with a row of another would otherwise pass silently.
       const Eigen::Vector3d r_i = f.position[out.i];
-      Eigen::Vector3d d = r_i - f.position[out.j];
-      d.x() -= f.length_x * std::round(d.x() / f.length_x);
-      d.y() -= f.length_y * std::round(d.y() / f.length_y);
+      const Eigen::Vector3d d = f.nearest_image(r_i - f.position[out.j]);
       const double reach = f.radius[out.i] + f.radius[out.j];
       if ((d - c.branch * L).cwiseAbs().maxCoeff() > 1e-3 * reach)
         bad(raw.contact_file, c.line,

@@ -50,9 +50,7 @@ double frame_overlap(const cg::Frame& f) {
       delta = ai - f.position[k.i].z();
       dmin = 2.0 * ai;
     } else {
-      Eigen::Vector3d d = f.position[k.i] - f.position[k.j];
-      d.x() -= f.length_x * std::round(d.x() / f.length_x);
-      d.y() -= f.length_y * std::round(d.y() / f.length_y);
+      const Eigen::Vector3d d = f.nearest_image(f.position[k.i] - f.position[k.j]);
       delta = ai + f.radius[k.j] - d.norm();
       dmin = 2.0 * std::min(ai, f.radius[k.j]);
     }

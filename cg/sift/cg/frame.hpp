@@ -2,6 +2,7 @@
 // One instant of a particle system as the coarse-graining sees it: whichever code produced it
 // (sift's own DEM, a stored HDF5 frame, MercuryDPM or LAMMPS output). Scaled units.
 #include <Eigen/Core>
+#include <cmath>
 #include <vector>
 
 namespace sift::cg {
@@ -33,6 +34,16 @@ struct Frame {
   std::vector<int> species;  // Species: small, large or base (base never flows)
   std::vector<Contact> contacts;
   std::size_t size() const { return position.size(); }
+
+  // The nearest periodic image of a separation d, in x and y where length_x, length_y > 0: the
+  // one minimum image of every frame consumer (the engine's own is dem::Box).
+  Eigen::Vector3d nearest_image(Eigen::Vector3d d) const {
+    if (length_x > 0.0 && std::abs(d.x()) > 0.5 * length_x)
+      d.x() -= length_x * std::nearbyint(d.x() / length_x);
+    if (length_y > 0.0 && std::abs(d.y()) > 0.5 * length_y)
+      d.y() -= length_y * std::nearbyint(d.y() / length_y);
+    return d;
+  }
 };
 
 }  // namespace sift::cg
