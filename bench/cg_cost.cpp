@@ -22,6 +22,7 @@
 
 namespace cg = sift::cg;
 using namespace sift::cg;
+using sift::small, sift::large, sift::base;
 
 namespace {
 

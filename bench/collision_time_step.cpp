@@ -14,6 +14,7 @@
 #include "sift/dem/engine.hpp"
 
 using namespace sift::dem;
+using sift::small;
 
 namespace {
 

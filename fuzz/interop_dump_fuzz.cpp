@@ -48,8 +48,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string_view first = all.substr(0, cut);
   const std::string_view second = cut == std::string_view::npos ? std::string_view() : all.substr(cut + 4);
   InteropConfig io;
-  io.species = {{0, sift::coupling::small}, {1, sift::coupling::small}, {2, sift::coupling::large},
-                {3, sift::coupling::base}};
+  io.species = {{0, sift::small}, {1, sift::small}, {2, sift::large},
+                {3, sift::base}};
   io.time_step = 0.001;
   try {
 #ifdef SIFT_FUZZ_MERCURYDPM

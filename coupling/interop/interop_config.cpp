@@ -68,11 +68,11 @@ void read_table(const toml::table& t, InteropConfig& io, const std::string& file
         const auto role = sv.value<std::string>();
         const Where ws = where_of(sv, file);
         if (role == "small")
-          io.species[s] = cg::small;
+          io.species[s] = small;
         else if (role == "large")
-          io.species[s] = cg::large;
+          io.species[s] = large;
         else if (role == "base")
-          io.species[s] = cg::base;
+          io.species[s] = base;
         else
           throw ConfigError(ws.file, ws.line, key + "." + std::string(sk.str()), text_of(sv),
                             "unknown role", "small | large | base");
@@ -201,7 +201,7 @@ double InteropConfig::mass_scale() const {
   // The small species' density sets the mass unit; the first file species mapped to small.
   double rho = density_of(-1);
   for (const auto& [s, role] : species)
-    if (role == cg::small) {
+    if (role == small) {
       rho = density_of(s);
       break;
     }

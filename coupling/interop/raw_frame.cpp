@@ -80,7 +80,7 @@ cg::Frame to_frame(const RawFrame& raw, const InteropConfig& io, const Eigen::Ve
       bad(raw.particle_file, p.line, fmt::format("particle id {} appears twice in one frame", p.id),
           "unique ids");
     int role = it->second;
-    if (io.fixed_below && p.position.z() < *io.fixed_below) role = cg::base;
+    if (io.fixed_below && p.position.z() < *io.fixed_below) role = base;
     f.species[k] = role;
     f.position[k] = p.position * L;
     f.velocity[k] = p.velocity * V;

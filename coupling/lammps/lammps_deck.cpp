@@ -17,9 +17,9 @@ namespace {
 constexpr double density = 6.0 / std::numbers::pi;
 
 double species_mass(int s, double size_ratio) {
-  return s == dem::large ? size_ratio * size_ratio * size_ratio : 1.0;
+  return s == large ? size_ratio * size_ratio * size_ratio : 1.0;
 }
-double species_diameter(int s, double size_ratio) { return s == dem::large ? size_ratio : 1.0; }
+double species_diameter(int s, double size_ratio) { return s == large ? size_ratio : 1.0; }
 
 PairCoeffs coeffs(int ti, int tj, double m_ij, const dem::DemParams& p) {
   const dem::PairParams pp =
@@ -40,10 +40,10 @@ std::string law(const PairCoeffs& c) {
 
 std::vector<PairCoeffs> pair_coeffs(const dem::DemParams& p) {
   std::vector<PairCoeffs> out;
-  const double m[2] = {species_mass(dem::small, p.size_ratio), species_mass(dem::large, p.size_ratio)};
+  const double m[2] = {species_mass(small, p.size_ratio), species_mass(large, p.size_ratio)};
   for (int a = 0; a < 2; ++a) {
     for (int b = a; b < 2; ++b) out.push_back(coeffs(a + 1, b + 1, m[a] * m[b] / (m[a] + m[b]), p));
-    out.push_back(coeffs(a + 1, dem::base + 1, m[a], p));  // a frozen partner: m_ij = m_a
+    out.push_back(coeffs(a + 1, base + 1, m[a], p));  // a frozen partner: m_ij = m_a
     out.push_back(coeffs(a + 1, 0, m[a], p));              // the floor wall
   }
   return out;
@@ -69,7 +69,7 @@ void write_data_file(std::ostream& out, const dem::Scene& scene, const dem::DemP
   }
   fmt::print(out, "\nVelocities\n\n");
   for (std::size_t k = 0; k < n; ++k) {
-    const bool fixed = scene.species[k] == dem::base;
+    const bool fixed = scene.species[k] == base;
     const auto& v = scene.velocity[k];
     const auto& w = scene.omega[k];
     fmt::print(out, "{} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", k + 1,
@@ -91,11 +91,11 @@ std::string input_deck(const dem::DemParams& p, const dem::Scene& scene, const S
   line(s.from_restart ? "read_restart    " + s.start_file : "read_data       " + s.start_file);
   line("pair_style      granular");
   // Pairs of base particles are never computed (excluded below) but need coefficients.
-  PairCoeffs bb{dem::base + 1, dem::base + 1, 0, 0, 0, 0, 0};
+  PairCoeffs bb{base + 1, base + 1, 0, 0, 0, 0, 0};
   for (const PairCoeffs& c : pair_coeffs(p)) {
     if (c.type_j == 0) continue;
     line(fmt::format("pair_coeff      {} {} {}", c.type_i, c.type_j, law(c)));
-    if (c.type_i == 1 && c.type_j == dem::base + 1) bb = c;
+    if (c.type_i == 1 && c.type_j == base + 1) bb = c;
   }
   line(fmt::format("pair_coeff      3 3 {}", law(bb)));
   line(fmt::format("neighbor        {:.17g} bin", p.skin));

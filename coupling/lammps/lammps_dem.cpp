@@ -31,7 +31,7 @@ namespace {
 // sift's scaled ones; the time is step x dt, bit for bit as sift's engine counts it.
 interop::InteropConfig reader_config(const Case& c, const dem::Scene& scene) {
   interop::InteropConfig io;
-  io.species = {{1, cg::small}, {2, cg::large}, {3, cg::base}};
+  io.species = {{1, small}, {2, large}, {3, base}};
   io.density[-1] = 6.0 / std::numbers::pi;
   io.time_step = c.dem.time_step;
   io.length_x = scene.length;
@@ -169,7 +169,7 @@ DemRecord run_dem(const Case& c, const RunOptions& o, cg::CgAccumulator& acc,
   rec.gravity = scene.gravity;
   rec.workers = o.ranks;
   rec.first_step = at.step;
-  for (int s : scene.species) (s == dem::base ? rec.n_base : rec.n_flow)++;
+  for (int s : scene.species) (s == base ? rec.n_base : rec.n_flow)++;
 
   cg::Frame frame;
   try {

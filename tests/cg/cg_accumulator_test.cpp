@@ -10,6 +10,7 @@
 #include "sift/h5/h5.hpp"
 
 using namespace sift::cg;
+using sift::small, sift::large, sift::base;
 using sift::cg::testing::random_frame;
 
 namespace {
@@ -91,7 +92,7 @@ TEST_CASE("cg accumulator: sampling on the fly equals feeding the sampled frames
     Frame f = base;
     f.t = t;
     for (std::size_t i = 0; i < f.size(); ++i)
-      if (f.species[i] != sift::cg::base) f.position[i] += t * f.velocity[i];
+      if (f.species[i] != sift::base) f.position[i] += t * f.velocity[i];
     return f;
   };
   CgAccumulator online(p);
@@ -202,7 +203,7 @@ TEST_CASE("cg accumulator: a checkpoint restores the running sums exactly", "[cg
     Frame f = base;
     f.t = 0.01 * n;
     for (std::size_t i = 0; i < f.size(); ++i)
-      if (f.species[i] != sift::cg::base) f.position[i] += f.t * f.velocity[i];
+      if (f.species[i] != sift::base) f.position[i] += f.t * f.velocity[i];
     return f;
   };
   CgAccumulator whole(p);

@@ -10,6 +10,7 @@
 #include "sift/cg/kernels/kernel.hpp"
 
 using namespace sift::cg;
+using sift::small, sift::large, sift::base;
 
 namespace {
 

@@ -14,6 +14,7 @@
 #include "sift/cg/kernels/line_integral.hpp"
 
 using namespace sift::cg;
+using sift::small, sift::large, sift::base;
 using sift::cg::testing::random_frame;
 using sift::cg::testing::total_forces;
 

@@ -163,6 +163,7 @@ TEST_CASE("interop: a directory given as a dump is named as such", "[cli][hostil
 namespace {
 
 using namespace sift::coupling;
+using sift::small, sift::large, sift::base;
 using namespace sift::cg;
 
 // A small run file with stored frames every 0.02 from t = 0 to t_last, as `sift run` writes them

@@ -22,6 +22,7 @@
 
 namespace fs = std::filesystem;
 using namespace sift::coupling;
+using sift::small, sift::large, sift::base;
 using namespace sift::cg;
 
 TEST_CASE("interop: a real LAMMPS chute coarse-grained by sift cg --from lammps",

@@ -54,8 +54,8 @@ std::pair<std::vector<Body>, std::vector<Body>> collide_on_both(double contact_t
   auto add = [&](int sp, Eigen::Vector3d x, Eigen::Vector3d v, Eigen::Vector3d w) {
     s.position.push_back(x), s.velocity.push_back(v), s.omega.push_back(w), s.species.push_back(sp);
   };
-  add(dem::small, {9.0, 10, 10}, {1, 0, 0.3}, {0, 10, 3});
-  add(dem::large, {10.3, 10.2, 10.25}, {-0.5, 0, 0}, {2, 0, 0});
+  add(small, {9.0, 10, 10}, {1, 0, 0.3}, {0, 10, 3});
+  add(large, {10.3, 10.2, 10.25}, {-0.5, 0, 0}, {2, 0, 0});
   const long long n = std::llround(8 * p.contact_time / p.time_step) + 100;  // well past contact
   dem::Engine e(p, s);
   e.advance(n);

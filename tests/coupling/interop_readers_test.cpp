@@ -16,6 +16,7 @@
 
 namespace fs = std::filesystem;
 using namespace sift::coupling;
+using sift::small, sift::large, sift::base;
 namespace cg = sift::cg;
 using namespace sift::cg;
 using namespace sift::coupling::interop;

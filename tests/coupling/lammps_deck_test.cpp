@@ -79,7 +79,7 @@ TEST_CASE("lammps deck: the data file holds the scene, ids and types shifted by 
     INFO(line);
     CHECK(id == static_cast<long>(k) + 1);
     CHECK(type == scene.species[k] + 1);
-    CHECK(d == (scene.species[k] == dem::large ? p.size_ratio : 1.0));
+    CHECK(d == (scene.species[k] == large ? p.size_ratio : 1.0));
     CHECK(rho * M_PI / 6 == Approx(1.0).epsilon(1e-15));
     CHECK(std::fabs(x - (scene.position[k].x() - scene.length * std::floor(scene.position[k].x() / scene.length))) < 1e-12);
     CHECK(z == scene.position[k].z());

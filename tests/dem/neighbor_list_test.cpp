@@ -14,6 +14,7 @@
 #include <utility>
 
 using namespace sift::dem;
+using sift::small, sift::large, sift::base;
 using sift::dem::test::add;
 using sift::dem::test::empty_box;
 

@@ -5,14 +5,15 @@
 #include <cmath>
 #include <vector>
 
+#include "sift/species.hpp"
+
 namespace sift::cg {
 
-enum Species : int { small = 0, large = 1, base = 2 };
 
 // A touching pair, listed once. force is the force on i from j (the force on j is -force).
 // j >= 0 indexes another particle (flowing or base); j == floor_wall is the flat wall at z = 0.
 struct Contact {
-  static constexpr int floor_wall = -1;
+  static constexpr int floor_wall = sift::floor_wall;
   int i = 0;
   int j = 0;
   Eigen::Vector3d force = Eigen::Vector3d::Zero();

@@ -59,7 +59,7 @@ struct Energy {
 class Engine {
  public:
   using Law = LinearSpringDashpot;
-  static constexpr int floor_wall_id = -1;
+  static constexpr int floor_wall_id = sift::floor_wall;  // sift/species.hpp
 
   // Failure detector. Soft contacts overlap: the paper's t_c = 4e-4 s reaches 8-12% of d_s in
   // flow, a binary collision at speed v about v t_c / (pi d). None of that stops a run. A run

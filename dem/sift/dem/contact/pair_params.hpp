@@ -12,14 +12,17 @@
 // Granular Matter 10 (2008) 235, eqs. 4-6).
 #include <array>
 #include <cmath>
+#include "sift/species.hpp"
+
 #include <stdexcept>
 #include <string>
 
 namespace sift::dem {
 
-// Species index: the flowing species, the fixed base particles and the flat floor wall at z = 0.
-enum Species : int { small = 0, large = 1, base = 2, wall = 3 };
-inline constexpr int n_species = 4;
+// The pair table's indices: the species (sift/species.hpp: small, large, base) and, after them,
+// the flat floor wall at z = 0.
+inline constexpr int wall = base + 1;
+inline constexpr int n_species = wall + 1;
 
 struct PairParams {
   double kn = 0.0;     // normal stiffness        [mass / time^2]

@@ -196,7 +196,7 @@ double wall_contacts(const ForceView& v, const int* cand, int begin, int end, do
     // v = v_i - l_i w_i x e_z = v_i - l_i (w_y, -w_x, 0)
     const double rvx = v.vx[i] - li * v.wy[i], rvy = v.vy[i] + li * v.wx[i], rvz = v.vz[i];
     double ftx, fty, ftz;
-    const double fn = Law::evaluate(table(v.s[i], Species::wall), delta, 0.0, 0.0, 1.0, rvx, rvy, rvz,
+    const double fn = Law::evaluate(table(v.s[i], wall), delta, 0.0, 0.0, 1.0, rvx, rvy, rvz,
                                     xi_x[i], xi_y[i], xi_z[i], v.dt, ftx, fty, ftz);
     // torque -l_i e_z x f_t = -l_i (-f_ty, f_tx, 0)
     v.fx[i] += ftx;
