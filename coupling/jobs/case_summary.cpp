@@ -1,5 +1,6 @@
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -7,18 +8,33 @@
 
 namespace sift::coupling {
 
-// Rough cost from the engine's measured throughput on the paper scene (docs/performance.md):
-// 1.86e7 particle-steps/s on one thread, 2.98e7 on two (so about 0.6 of a core per extra
-// thread); the monolayer base adds about 0.7 particles per unit of base area. Small scenes run
-// somewhat slower per particle, and the coarse-graining adds its share (docs/performance.md).
-double estimated_dem_seconds(const Case& c) {
+// What a run does, counted, at the costs `sift run` measured on this 2-core machine class
+// (docs/performance.md, "What sift check estimates"): every step costs step_cost per particle,
+// every neighbour-list build build_cost per particle, and a flowing chute rebuilds about
+// builds_per_time times per sqrt(d_s/g) at skin 0.2 d_s (the trigger is a particle's deviation
+// from the mean flow reaching about skin/2, so builds scale as 1/skin; at most one per step).
+// The costs include the coarse-graining. A second thread gives thread_gain of a core; the
+// monolayer base adds about 0.7 particles per unit of base area.
+struct RunCost {
+  static constexpr double step_cost = 7.5e-8;   // s per particle-step, one thread
+  static constexpr double build_cost = 6.9e-7;  // s per particle-build, one thread
+  static constexpr double builds_per_time = 30.0;
+  static constexpr double thread_gain = 0.55;
+};
+
+DemWork estimated_dem_work(const Case& c) {
   const auto& d = c.dem;
-  const double steps = std::ceil(d.t_end / d.time_step);
+  DemWork w;
+  w.steps = std::ceil(d.t_end / d.time_step);
+  w.builds = std::min(w.steps, RunCost::builds_per_time * (0.2 / d.skin) * d.t_end);
   const double base = 0.7 * d.length * d.width * d.base_layers;
-  const double particle_steps = (d.n_small + d.n_large + base) * steps;
-  const double rate = 1.86e7 * (1.0 + 0.6 * (std::max(1, d.threads) - 1));
-  return particle_steps / rate;
+  const double n = d.n_small + d.n_large + base;
+  const double speedup = 1.0 + RunCost::thread_gain * (std::max(1, d.threads) - 1);
+  w.seconds = n * (w.steps * RunCost::step_cost + w.builds * RunCost::build_cost) / speedup;
+  return w;
 }
+
+double estimated_dem_seconds(const Case& c) { return estimated_dem_work(c).seconds; }
 
 std::string case_summary(const Case& c) {
   const auto& d = c.dem;
@@ -37,8 +53,10 @@ std::string case_summary(const Case& c) {
   s += fmt::format("# dem: {} small + {} large flowing, dt = t_c/{:.4g} = {:.4g} (scaled), "
                    "{:.4g} steps, k_n(small-small) = {:.4g}\n",
                    d.n_small, d.n_large, d.contact_time / d.time_step, d.time_step, steps, kn);
-  const double seconds = estimated_dem_seconds(c);
-  s += fmt::format("# estimated DEM wall time: {:.3g} s on {} thread(s)\n", seconds, d.threads);
+  const DemWork w = estimated_dem_work(c);
+  s += fmt::format("# estimated DEM wall time: {:.3g} s on {} thread(s) ({:.4g} steps, about {:.3g} "
+                   "neighbour-list builds; sift engine, this machine class)\n",
+                   w.seconds, d.threads, w.steps, w.builds);
   return s;
 }
 

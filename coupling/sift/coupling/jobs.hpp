@@ -55,7 +55,12 @@ int run_crosscheck_job(const CrosscheckOptions& o);
 // Derived quantities `sift check` prints above the resolved case: scale factors, time steps,
 // step count, stiffness, estimated wall time.
 std::string case_summary(const Case& c);
-// The DEM's wall time on this machine class, from the measured throughput (seconds).
+// The DEM's work and wall time on this machine class: steps and neighbour-list builds counted,
+// at measured costs (docs/performance.md).
+struct DemWork {
+  double steps = 0, builds = 0, seconds = 0;
+};
+DemWork estimated_dem_work(const Case& c);
 double estimated_dem_seconds(const Case& c);
 
 }  // namespace sift::coupling
