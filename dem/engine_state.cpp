@@ -3,6 +3,7 @@
 #include "sift/dem/neighbor/spring_store.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -70,9 +71,16 @@ void Engine::restore_state(const State& s) {
     fail("flowing-particle arrays must match " + std::to_string(nf) + " flowing particles");
   if (s.spring_i.size() != s.spring_j.size() || s.spring.size() != 3 * s.spring_i.size())
     fail("spring arrays must have matching sizes");
-  if (s.flow_vx.size() != s.flow_z.size() || s.flow_vy.size() != s.flow_z.size() ||
-      !std::is_sorted(s.flow_z.begin(), s.flow_z.end()) || s.flow_step > s.step)
-    fail("reference flow: nodes must have matching sizes and ascending z, built at or before the step");
+  {
+    bool ok = s.flow_vx.size() == s.flow_z.size() && s.flow_vy.size() == s.flow_z.size() &&
+              s.flow_step >= 0 && s.flow_step <= s.step;
+    for (std::size_t k = 0; ok && k < s.flow_z.size(); ++k)
+      ok = std::isfinite(s.flow_z[k]) && std::isfinite(s.flow_vx[k]) && std::isfinite(s.flow_vy[k]) &&
+           (k == 0 || s.flow_z[k] > s.flow_z[k - 1]);
+    if (!ok)
+      fail("reference flow: finite nodes of matching sizes with strictly ascending z, built at a "
+           "step in [0, step]");
+  }
   {
     std::vector<char> seen(nf, 0);
     for (int id : s.order) {

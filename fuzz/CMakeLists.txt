@@ -25,7 +25,7 @@ set(sift_fuzz_interop_sources
 
 # The readers compiled once, instrumented, shared by the targets.
 function(sift_fuzz_flags name)
-  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/common
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/common ${CMAKE_SOURCE_DIR}/cg
     ${CMAKE_SOURCE_DIR}/coupling ${CMAKE_SOURCE_DIR}/dem ${CMAKE_SOURCE_DIR}/continuum)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(${name} PRIVATE tomlplusplus::tomlplusplus fmt::fmt Eigen3::Eigen)

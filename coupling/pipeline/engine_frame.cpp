@@ -15,7 +15,10 @@ void engine_frame(const dem::Engine& engine, cg::Frame& f, bool with_contacts) {
   // The engine wraps positions into the box only at neighbour-list builds (between them a fast
   // particle may be up to a quarter box outside); frames carry them wrapped into [0, L).
   const double L = engine.length(), W = engine.width();
-  auto wrap = [](double x, double side) { return x - side * std::floor(x / side); };
+  auto wrap = [](double x, double side) {
+    const double r = x - side * std::floor(x / side);
+    return r < side ? r : 0.0;  // -tiny would round to side itself
+  };
   const dem::Particles& p = engine.particles();
   const std::size_t n = p.size();
   f.position.resize(n);

@@ -54,6 +54,7 @@ FlowStateResult classify_flow(const std::vector<double>& u) {
   if (r.equilibrated < 0 || r.equilibrated + R::windows_after_equilibrium >= static_cast<int>(n)) {
     r.state = FlowState::accelerating;
     r.reason = "the flow equilibrates too late to leave windows for the comparison";
+    r.equilibrated = -1;
   }
   return r;
 }

@@ -13,8 +13,12 @@ FlowReference FlowReference::measure(const Particles& p, double bin, long long s
   const int nf = p.n_flow;
   if (nf == 0) return r;
   double z_min = p.z[0], z_max = p.z[0];
-  for (int i = 0; i < nf; ++i) z_min = std::min(z_min, p.z[i]), z_max = std::max(z_max, p.z[i]);
-  if (!std::isfinite(z_min) || !std::isfinite(z_max)) return r;
+  for (int i = 0; i < nf; ++i) {
+    if (!std::isfinite(p.z[i])) return r;  // V = 0; the state check names the particle
+    z_min = std::min(z_min, p.z[i]), z_max = std::max(z_max, p.z[i]);
+  }
+  // A particle flung far above the flow must not make the bins unbounded: at most max_bins.
+  bin = std::max(bin, (z_max - z_min) / max_bins);
   const int nb = static_cast<int>((z_max - z_min) / bin) + 1;
   std::vector<double> sx(nb, 0.0), sy(nb, 0.0), sz(nb, 0.0);
   std::vector<int> count(nb, 0);

@@ -22,7 +22,7 @@ TEST_CASE("flow state: steady with t_e at 90% of the final speed, accelerating, 
   CHECK(steady.state == FlowState::steady);
   CHECK(steady.equilibrated == 5);
 
-  // Still rising 10% over the last quarter against the quarter before.
+  // Still rising: the last quarter 7.5% above the quarter before (more than 5%).
   std::vector<double> rising;
   for (int k = 0; k < 8; ++k) rising.push_back(1.0 + 0.05 * k);
   const FlowStateResult acc = classify_flow(rising);
@@ -39,6 +39,7 @@ TEST_CASE("flow state: steady with t_e at 90% of the final speed, accelerating, 
   const FlowStateResult late = classify_flow({0.1, 0.1, 0.1, 1.0, 1.0});
   CHECK(late.state == FlowState::accelerating);
   CHECK(late.reason.find("too late") != std::string::npos);
+  CHECK(late.equilibrated == -1);
 }
 
 TEST_CASE("pooled q routes: ratios of sums, and the jackknife of a mean is its standard error",

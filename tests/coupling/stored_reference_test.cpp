@@ -32,7 +32,7 @@ namespace cg = sift::cg;
 namespace dem = sift::dem;
 
 const std::filesystem::path reference_file =
-    std::filesystem::path(__FILE__).parent_path() / "reference" / "chute_frame.txt";
+    std::filesystem::path(SIFT_SOURCE_DIR) / "tests" / "coupling" / "reference" / "chute_frame.txt";
 
 constexpr int steps = 20;
 constexpr double tolerance = 1e-9;  // of each quantity's largest magnitude
@@ -83,11 +83,13 @@ Table evaluate(const dem::Scene& s) {
   e.advance(steps);
   Table t;
   auto& f = t["forces"];
+  auto& spin = t["spins"];  // torques are not exposed per id; the spins they changed are
   const auto force = e.forces();
-  // Torques are not exposed per id; the angular velocity change carries them.
   const auto w = e.angular_velocities();
-  for (std::size_t i = 0; i < force.size(); ++i)
-    f.insert(f.end(), {force[i].x(), force[i].y(), force[i].z(), w[i].x(), w[i].y(), w[i].z()});
+  for (std::size_t i = 0; i < force.size(); ++i) {
+    f.insert(f.end(), {force[i].x(), force[i].y(), force[i].z()});
+    spin.insert(spin.end(), {w[i].x(), w[i].y(), w[i].z()});
+  }
   const cg::Frame frame = sift::coupling::engine_frame(e, true);
   const cg::CgParams cp = cg_params();
   const cg::CgFields fields = cg::coarse_grain(frame, cp, cg::make_grid(cp, frame));

@@ -51,16 +51,16 @@ std::set<std::pair<int, int>> evaluated_contacts(const Engine& e) {
 }
 
 // Steps the engine, comparing contacts with brute force after every step; returns the number
-// of steps compared.
-int compare_every_step(Engine& e, int steps, bool floor_wall) {
-  int compared = 0;
+// of contacts compared over all steps.
+long compare_every_step(Engine& e, int steps, bool floor_wall) {
+  long compared = 0;
   for (int s = 0; s < steps; ++s) {
     e.step();
     const auto truth = touching_by_brute_force(e, floor_wall);
     const auto seen = evaluated_contacts(e);
     INFO("step " << e.step_count() << ", rebuilds " << e.rebuild_count());
     REQUIRE(seen == truth);
-    ++compared;
+    compared += static_cast<long>(truth.size());
   }
   return compared;
 }
@@ -86,7 +86,7 @@ TEST_CASE("the neighbour list misses no touching pair in a fast chute flow", "[d
   INFO("fastest downslope speed " << top);
   REQUIRE(top > 2.0);  // a flow, not a heap: the fastest particle crosses the skin in few steps
   const long long before = e.rebuild_count();
-  CHECK(compare_every_step(e, 600, true) == 600);
+  CHECK(compare_every_step(e, 600, true) > 600 * 100);  // a dense flow: hundreds of contacts
   // The list went stale and was rebuilt during the comparison (the test saw builds), and it was
   // kept over many steps per build (it saw stale lists, where a loose bound would miss pairs).
   const long long builds = e.rebuild_count() - before;
@@ -115,7 +115,8 @@ TEST_CASE("the neighbour list misses no touching pair in a sheared gas", "[dem][
   p.time_step = p.contact_time / 20.0;
   Engine e(p, s);
   const long long before = e.rebuild_count();
-  CHECK(compare_every_step(e, 1500, false) == 1500);
+  // Collisions happen: tens of them, each touching for about t_c/dt = 20 steps.
+  CHECK(compare_every_step(e, 1500, false) > 400);
   CHECK(e.rebuild_count() - before >= 2);
 }
 

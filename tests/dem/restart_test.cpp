@@ -43,6 +43,11 @@ void require_identical(const State& a, const State& b) {
   CHECK(a.spring_i == b.spring_i);
   CHECK(a.spring_j == b.spring_j);
   CHECK(a.order == b.order);
+  CHECK(same_bits(a.reference_position, b.reference_position));
+  CHECK(same_bits(a.flow_z, b.flow_z));
+  CHECK(same_bits(a.flow_vx, b.flow_vx));
+  CHECK(same_bits(a.flow_vy, b.flow_vy));
+  CHECK(a.flow_step == b.flow_step);
 }
 
 }  // namespace

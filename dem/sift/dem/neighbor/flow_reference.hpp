@@ -10,9 +10,12 @@
 // since the build, e_i = |dr_i - V(z_i0) tau| particle i's deviation from the reference
 // displacement (a base particle, which never moves, deviates by |V(z_j0)| tau), e the largest
 // deviation and L the largest slope |dV/dz|. For a pair farther apart than r = a_i + a_j + skin
-// at the build (so not listed), the separation can have shrunk by at most
-//     e_i + e_j + |V(z_i0) - V(z_j0)| tau  <=  2 e + L tau D0      (D0 >= r: the build distance),
-// so it is still beyond a_i + a_j while 2 e + L tau (2 a_max + skin) < skin. At rest (V = 0) this
+// at the build (so not listed; D0 > r its distance then, every periodic image alike), the
+// separation can have shrunk by at most
+//     e_i + e_j + |V(z_i0) - V(z_j0)| tau  <=  2 e + L tau D0,
+// so it is now at least D0 (1 - L tau) - 2 e. With L tau < 1 that grows with D0, so its least
+// value is at D0 = r: the pair is still apart while 2 e + L tau r < skin, and r <= 2 a_max + skin
+// for every pair type. At rest (V = 0) this
 // is the classic criterion. The same bound keeps floor-wall candidates complete (|dz_i| <= e,
 // since V has no z component). Positions are wrapped only at builds; the loops' one-shift
 // minimum image (dem::Box) needs every displacement below a quarter of the box side, which is
@@ -51,6 +54,7 @@ struct FlowReference {
   // engine's state check then names the particle).
   static FlowReference measure(const Particles& p, double bin, long long step);
   static constexpr int min_count = 4;
+  static constexpr double max_bins = 4096;
 
   // V at height z.
   void at(double zq, double& ux, double& uy) const;
