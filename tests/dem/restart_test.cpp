@@ -33,21 +33,14 @@ void require_identical(const State& a, const State& b) {
   CHECK(a.step == b.step);
   CHECK(a.t == b.t);
   CHECK(a.rebuilds == b.rebuilds);
-  CHECK(same_bits(a.position, b.position));
-  CHECK(same_bits(a.velocity, b.velocity));
-  CHECK(same_bits(a.omega, b.omega));
-  CHECK(same_bits(a.force, b.force));
-  CHECK(same_bits(a.torque, b.torque));
-  CHECK(same_bits(a.spring, b.spring));
-  CHECK(same_bits(a.wall_spring, b.wall_spring));
+  CHECK(a.flow_step == b.flow_step);
+  for (auto field : {&State::position, &State::velocity, &State::omega, &State::force,
+                     &State::torque, &State::spring, &State::wall_spring,
+                     &State::reference_position, &State::flow_z, &State::flow_vx, &State::flow_vy})
+    CHECK(same_bits(a.*field, b.*field));
   CHECK(a.spring_i == b.spring_i);
   CHECK(a.spring_j == b.spring_j);
   CHECK(a.order == b.order);
-  CHECK(same_bits(a.reference_position, b.reference_position));
-  CHECK(same_bits(a.flow_z, b.flow_z));
-  CHECK(same_bits(a.flow_vx, b.flow_vx));
-  CHECK(same_bits(a.flow_vy, b.flow_vy));
-  CHECK(a.flow_step == b.flow_step);
 }
 
 }  // namespace

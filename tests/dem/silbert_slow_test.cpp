@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 using namespace sift::dem;
@@ -46,10 +47,14 @@ struct Profile {
   }
 };
 
-}  // namespace
+// One realisation: two steady windows after t = 150, the second profiled.
+struct SilbertRun {
+  std::vector<double> u_windows;
+  double bulk = 0, h = 0, alpha = 0;
+  long long rebuilds = 0;
+};
 
-TEST_CASE("Silbert chute: steady Bagnold flow with bulk volume fraction 0.55-0.60",
-          "[dem][chute][slow]") {
+SilbertRun run_silbert(std::uint64_t seed) {
   DemParams p;
   // As cheap as the physics allows: a 10 x 5 periodic base (Silbert used 20 x 10; the flow is
   // uniform in x and y, so the box only needs to hold the contact network), 20 d deep at
@@ -68,7 +73,7 @@ TEST_CASE("Silbert chute: steady Bagnold flow with bulk volume fraction 0.55-0.6
   p.time_step = p.contact_time / 10.0;
   p.fill_fraction = 0.35;
   p.threads = 1;  // ctest may run tests side by side on the 2 CI cores
-  p.seed = 3;
+  p.seed = seed;
   Engine e(p);
 
   auto mean_u = [&] {
@@ -136,18 +141,39 @@ TEST_CASE("Silbert chute: steady Bagnold flow with bulk volume fraction 0.55-0.6
     if (res < best_res) best_res = res, best_alpha = alpha;
   }
 
-  INFO("mean u over windows: " << u_windows[0] << ", " << u_windows[1] << "; bulk phi " << bulk
-                               << "; h " << h << "; fitted exponent " << best_alpha << " over "
-                               << z.size() << " bins; rebuilds " << e.rebuild_count());
-  for (int b = 0; b < int(prof.phi.size()); b += 2)
-    UNSCOPED_INFO("z " << (b + 0.5) * prof.dz << " phi " << prof.phi[b] << " u "
-                       << (prof.count[b] > 0 ? prof.u_sum[b] / prof.count[b] : 0.0));
-  CHECK(u_windows[1] > 1.0);  // it flows
-  CHECK(std::fabs(u_windows[1] - u_windows[0]) < 0.05 * u_windows[1]);
-  CHECK(bulk > 0.55);
-  CHECK(bulk < 0.60);
-  CHECK(h > 15.0);
-  CHECK(best_alpha == Approx(1.5).margin(0.2));
-  WARN("Silbert chute: bulk phi " << bulk << ", h " << h << ", Bagnold exponent " << best_alpha
-                                  << ", mean u " << u_windows[1]);
+  SilbertRun r;
+  r.u_windows = u_windows;
+  r.bulk = bulk;
+  r.h = h;
+  r.alpha = best_alpha;
+  r.rebuilds = e.rebuild_count();
+  return r;
+}
+
+}  // namespace
+
+// Three realisations. Each must flow steadily at the bulk volume fraction; the Bagnold exponent
+// is judged on their median, because a monodisperse layer on a small box can partly order: one
+// realisation in seven measured gave 1.21 where the others gave 1.45-1.53 (2026-12-16; an
+// all-pairs check of 1.8 million contacts over its first 95 time units found every one in the
+// neighbour list, so it is the flow, not the engine).
+TEST_CASE("Silbert chute: steady Bagnold flow with bulk volume fraction 0.55-0.60",
+          "[dem][chute][slow]") {
+  std::vector<double> alphas;
+  for (std::uint64_t seed : {3, 4, 5}) {
+    const SilbertRun r = run_silbert(seed);
+    INFO("seed " << seed << ": mean u over windows " << r.u_windows[0] << ", " << r.u_windows[1]
+                 << "; bulk phi " << r.bulk << "; h " << r.h << "; fitted exponent " << r.alpha
+                 << "; rebuilds " << r.rebuilds);
+    CHECK(r.u_windows[1] > 1.0);  // it flows
+    CHECK(std::fabs(r.u_windows[1] - r.u_windows[0]) < 0.05 * r.u_windows[1]);
+    CHECK(r.bulk > 0.55);
+    CHECK(r.bulk < 0.60);
+    CHECK(r.h > 15.0);
+    alphas.push_back(r.alpha);
+    WARN("Silbert chute, seed " << seed << ": bulk phi " << r.bulk << ", h " << r.h
+                                << ", Bagnold exponent " << r.alpha << ", mean u " << r.u_windows[1]);
+  }
+  std::sort(alphas.begin(), alphas.end());
+  CHECK(alphas[1] == Approx(1.5).margin(0.2));
 }
