@@ -34,7 +34,6 @@ DemWork estimated_dem_work(const Case& c) {
   return w;
 }
 
-double estimated_dem_seconds(const Case& c) { return estimated_dem_work(c).seconds; }
 
 std::string case_summary(const Case& c) {
   const auto& d = c.dem;

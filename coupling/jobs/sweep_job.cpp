@@ -53,7 +53,7 @@ int print_plan(const Plan& plan, const std::string& dir, std::FILE* out) {
   fmt::print(out, "# sweep {}: {} runs of {}, {} thread(s) each, into {}/\n", plan.sweep_file,
              plan.points.size(), plan.base, plan.threads_per_rank, dir);
   for (const auto& p : plan.points) {
-    const double s = estimated_dem_seconds(p.resolved);
+    const double s = estimated_dem_work(p.resolved).seconds;
     total += s;
     longest = std::max(longest, s);
     fmt::print(out, "{:<40} ~{:>9.0f} s{}\n", p.name, s,

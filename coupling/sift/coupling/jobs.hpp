@@ -61,6 +61,5 @@ struct DemWork {
   double steps = 0, builds = 0, seconds = 0;
 };
 DemWork estimated_dem_work(const Case& c);
-double estimated_dem_seconds(const Case& c);
 
 }  // namespace sift::coupling
