@@ -68,10 +68,7 @@ Engine::Engine(const DemParams& params, const Scene& scene)
   // Masses in units of the small-particle mass: density 6/pi, so m = (2a)^3.
   const double m_s = 1.0, m_l = std::pow(params.size_ratio, 3);
   const double mass[3] = {m_s, m_l, m_s};
-  auto pp = [&](double m_ij) {
-    return make_pair_params(m_ij, params.contact_time, params.restitution, params.friction,
-                            params.tangential_stiffness_ratio, params.tangential_damping_ratio);
-  };
+  auto pp = [&](double m_ij) { return Law::pair_params(m_ij, params); };
   for (int a = 0; a < 2; ++a) {
     for (int b = a; b < 2; ++b) table_.set(a, b, pp(mass[a] * mass[b] / (mass[a] + mass[b])));
     table_.set(a, base, pp(mass[a]));
@@ -241,7 +238,7 @@ void Engine::rebuild_end() {
 template <bool Record>
 double Engine::force_phase(int t) {
   const int n = static_cast<int>(p_.size());
-  ForceView v{p_.x.data(),  p_.y.data(),  p_.z.data(),  p_.vx.data(), p_.vy.data(),
+  ForceView<Law> v{p_.x.data(),  p_.y.data(),  p_.z.data(),  p_.vx.data(), p_.vy.data(),
               p_.vz.data(), p_.wx.data(), p_.wy.data(), p_.wz.data(), p_.radius.data(),
               p_.species.data(), p_.fx.data(), p_.fy.data(), p_.fz.data(), p_.tx.data(),
               p_.ty.data(), p_.tz.data(), box_.length, box_.width, dt_, &table_};
@@ -358,8 +355,7 @@ Energy Engine::energy() const {
     const double dz = p_.z[i] - p_.z[j];
     const double delta = p_.radius[i] + p_.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
     if (delta <= 0.0) return 0.0;
-    const PairParams& pp = table_(p_.species[i], p_.species[j]);
-    return 0.5 * pp.kn * delta * delta + 0.5 * pp.kt * (xx * xx + xy * xy + xz * xz);
+    return Law::elastic_energy(table_(p_.species[i], p_.species[j]), delta, {xx, xy, xz});
   };
   for (int i = 0; i < nf && !nl_.row.empty(); ++i) {
     for (int k = nl_.row[i]; k < nl_.row[i + 1]; ++k)
@@ -368,9 +364,8 @@ Energy Engine::energy() const {
       e.elastic += spring(i, nl_.base_j[k], nl_.bxi_x[k], nl_.bxi_y[k], nl_.bxi_z[k]);
     const double delta = p_.radius[i] - p_.z[i];
     if (floor_wall_ && delta > 0.0) {
-      const PairParams& pp = table_(p_.species[i], wall);
-      e.elastic += 0.5 * pp.kn * delta * delta +
-                   0.5 * pp.kt * (wxi_x_[i] * wxi_x_[i] + wxi_y_[i] * wxi_y_[i] + wxi_z_[i] * wxi_z_[i]);
+      e.elastic += Law::elastic_energy(table_(p_.species[i], wall), delta,
+                                       {wxi_x_[i], wxi_y_[i], wxi_z_[i]});
     }
   }
   return e;

@@ -7,7 +7,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "sift/dem/contact/pair_params.hpp"
+#include "sift/dem/contact/linear_spring_dashpot.hpp"
+#include "sift/species.hpp"
 
 namespace sift::coupling::lammps {
 
@@ -22,9 +23,8 @@ double species_mass(int s, double size_ratio) {
 double species_diameter(int s, double size_ratio) { return s == large ? size_ratio : 1.0; }
 
 PairCoeffs coeffs(int ti, int tj, double m_ij, const dem::DemParams& p) {
-  const dem::PairParams pp =
-      dem::make_pair_params(m_ij, p.contact_time, p.restitution, p.friction,
-                            p.tangential_stiffness_ratio, p.tangential_damping_ratio);
+  // LAMMPS's hooke + linear_history is sift's linear law (docs/engines.md).
+  const auto pp = dem::LinearSpringDashpot::pair_params(m_ij, p);
   // mass_velocity damping: LAMMPS's damping force is eta_n m_ij v_n, so eta_n = gamma_n / m_ij;
   // its tangential damping is x_t times the normal one, as sift's gamma_t = (gamma_t/gamma_n) gamma_n.
   return PairCoeffs{ti, tj, pp.kn, pp.gn / m_ij, pp.kt, p.tangential_damping_ratio, pp.mu};

@@ -122,7 +122,7 @@ TEST_CASE("pair table gives every pair the same t_c and r_c with its own reduced
                              {m_l / (1 + m_l), 0.5 * m_l, m_l, m_l}};
   for (int a = 0; a < 2; ++a)
     for (int b = 0; b < 4; ++b) {
-      const PairParams& q = e.pair_table()(a, b);
+      const auto& q = e.pair_table()(a, b);
       const double m = m_ij[a][b];
       const double omega = std::sqrt(q.kn / m - std::pow(q.gn / (2 * m), 2));
       CHECK(M_PI / omega == Approx(p.contact_time).epsilon(1e-12));

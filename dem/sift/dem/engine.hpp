@@ -13,7 +13,7 @@
 // step for longer than a contact lasts, mechanical energy that rises without a source, or a
 // flowing particle below the floor.
 #include "sift/dem/contact/linear_spring_dashpot.hpp"
-#include "sift/dem/contact/pair_params.hpp"
+#include "sift/dem/contact/pair_table.hpp"
 #include "sift/dem/dem_params.hpp"
 #include "sift/dem/failure/overlap_watch.hpp"
 #include "sift/dem/neighbor/flow_reference.hpp"
@@ -109,7 +109,7 @@ class Engine {
   double width() const { return box_.width; }
   Eigen::Vector3d gravity() const { return gravity_; }
   const DemParams& params() const { return params_; }
-  const PairTable& pair_table() const { return table_; }
+  const PairTable<Law::Params>& pair_table() const { return table_; }
   // Internal-order particle data (p.id[k] is the id of internal particle k), and the lists.
   const Particles& particles() const { return p_; }
   const NeighborList& neighbor_list() const { return nl_; }
@@ -161,7 +161,7 @@ class Engine {
   [[noreturn]] void throw_overlap(OverlapWatch::Verdict why) const;
 
   DemParams params_;
-  PairTable table_;
+  PairTable<Law::Params> table_;
   Box box_;
   Eigen::Vector3d gravity_;
   bool floor_wall_ = true;

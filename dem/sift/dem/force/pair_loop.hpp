@@ -3,8 +3,11 @@
 // (flowing partners, with reaction; base partners, fixed), and one over floor-wall candidates.
 // The law is a template parameter, so there is no per-contact virtual call; pointers are hoisted
 // into ForceView; the squared-distance test comes first; nothing in the loop throws: the largest
-// overlap is returned and judged by the caller (Engine's failure detector).
-#include "sift/dem/contact/pair_params.hpp"
+// overlap is returned and judged by the caller (Engine's failure detector). The loop measures
+// the geometry and hands it to the law (contact/contact_geometry.hpp); it never names a law's
+// parameter.
+#include "sift/dem/contact/contact_geometry.hpp"
+#include "sift/dem/contact/pair_table.hpp"
 #include "sift/dem/neighbor/neighbor_list.hpp"
 
 #include <algorithm>
@@ -13,12 +16,13 @@
 
 namespace sift::dem {
 
+template <class Law>
 struct ForceView {
   const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *a;
   const int* s;
   double *fx, *fy, *fz, *tx, *ty, *tz;  // extended by the ghost entries
   double length, width, dt;
-  const PairTable* table;
+  const PairTable<typename Law::Params>* table;
 };
 
 // Per-slot copy of the last contact forces, for listing contacts (only when recording).
@@ -38,7 +42,7 @@ struct SlotRecord {
 // contiguous arrays (gathers only, no stores through indices); (3) a scalar pass stores the
 // springs and adds forces and torques to both particles. The order of every sum is fixed.
 template <class Law, bool Record, bool Reaction>
-double contact_rows(const ForceView& v, int begin, int end, const int* row, const int* pj,
+double contact_rows(const ForceView<Law>& v, int begin, int end, const int* row, const int* pj,
                     const int* write, double* xi_x, double* xi_y, double* xi_z, SlotRecord rec) {
   const double* __restrict x = v.x;
   const double* __restrict y = v.y;
@@ -57,18 +61,9 @@ double contact_rows(const ForceView& v, int begin, int end, const int* row, cons
   double* __restrict tx = v.tx;
   double* __restrict ty = v.ty;
   double* __restrict tz = v.tz;
-  const PairTable& table = *v.table;
+  // Pair type t = s_i * n_species + s_j indexes the law's parameters.
+  const typename Law::Params* __restrict params = v.table->data();
   const double L = v.length, W = v.width, dt = v.dt;
-
-  // Parameters as small flat arrays, gathered by pair type inside the SIMD loop.
-  double kn[n_species * n_species], gn[n_species * n_species], kt[n_species * n_species],
-      gt[n_species * n_species], mu[n_species * n_species], ikt[n_species * n_species];
-  for (int p = 0; p < n_species; ++p)
-    for (int q = 0; q < n_species; ++q) {
-      const PairParams& pp = table(p, q);
-      const int t = p * n_species + q;
-      kn[t] = pp.kn, gn[t] = pp.gn, kt[t] = pp.kt, gt[t] = pp.gt, mu[t] = pp.mu, ikt[t] = pp.inv_kt;
-    }
 
   constexpr int batch = 256;
   alignas(64) int ci[batch], cj[batch], ck[batch], cp[batch];
@@ -127,13 +122,11 @@ double contact_rows(const ForceView& v, int begin, int end, const int* row, cons
       rvx -= oy * nz - oz * ny;
       rvy -= oz * nx - ox * nz;
       rvz -= ox * ny - oy * nx;
-      const int t = cp[q];
-      const PairParams pp{kn[t], gn[t], kt[t], gt[t], mu[t], ikt[t]};
-      double ftx, fty, ftz;
-      double hx = sx[q], hy = sy[q], hz = sz[q];
-      const double fn =
-          Law::evaluate(pp, delta, nx, ny, nz, rvx, rvy, rvz, hx, hy, hz, dt, ftx, fty, ftz);
-      sx[q] = hx, sy[q] = hy, sz[q] = hz;
+      TangentialSpring xi{sx[q], sy[q], sz[q]};
+      const ContactForce f =
+          Law::evaluate(params[cp[q]], ContactGeometry{delta, nx, ny, nz, rvx, rvy, rvz}, xi, dt);
+      sx[q] = xi.x, sy[q] = xi.y, sz[q] = xi.z;
+      const double fn = f.normal, ftx = f.tx, fty = f.ty, ftz = f.tz;
       ofx[q] = fn * nx + ftx;
       ofy[q] = fn * ny + fty;
       ofz[q] = fn * nz + ftz;
@@ -180,9 +173,9 @@ double contact_rows(const ForceView& v, int begin, int end, const int* row, cons
 // spring of candidate k is (xi_x[k], ...), indexed by particle. n = e_z, delta = a_i - z_i.
 // Returns the largest overlap relative to the particle's diameter, as contact_rows does.
 template <class Law, bool Record>
-double wall_contacts(const ForceView& v, const int* cand, int begin, int end, double* xi_x,
+double wall_contacts(const ForceView<Law>& v, const int* cand, int begin, int end, double* xi_x,
                      double* xi_y, double* xi_z, SlotRecord rec) {
-  const PairTable& table = *v.table;
+  const auto& table = *v.table;
   double worst = -std::numeric_limits<double>::infinity();
   for (int k = begin; k < end; ++k) {
     const int i = cand[k];
@@ -195,9 +188,11 @@ double wall_contacts(const ForceView& v, const int* cand, int begin, int end, do
     const double li = ai - 0.5 * delta;
     // v = v_i - l_i w_i x e_z = v_i - l_i (w_y, -w_x, 0)
     const double rvx = v.vx[i] - li * v.wy[i], rvy = v.vy[i] + li * v.wx[i], rvz = v.vz[i];
-    double ftx, fty, ftz;
-    const double fn = Law::evaluate(table(v.s[i], wall), delta, 0.0, 0.0, 1.0, rvx, rvy, rvz,
-                                    xi_x[i], xi_y[i], xi_z[i], v.dt, ftx, fty, ftz);
+    TangentialSpring xi{xi_x[i], xi_y[i], xi_z[i]};
+    const ContactForce f =
+        Law::evaluate(table(v.s[i], wall), ContactGeometry{delta, 0.0, 0.0, 1.0, rvx, rvy, rvz}, xi, v.dt);
+    xi_x[i] = xi.x, xi_y[i] = xi.y, xi_z[i] = xi.z;
+    const double fn = f.normal, ftx = f.tx, fty = f.ty, ftz = f.tz;
     // torque -l_i e_z x f_t = -l_i (-f_ty, f_tx, 0)
     v.fx[i] += ftx;
     v.fy[i] += fty;
