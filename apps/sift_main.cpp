@@ -1,5 +1,6 @@
-// sift: the command line. It parses, dispatches to coupling/ and maps errors to exit codes:
-// 0 success, 1 failed verification verdict, 2 bad input or usage, 3 a run that failed.
+// sift: the command line. It parses, dispatches to the commands (commands/, each one workflow of
+// coupling/ and its printing) and maps errors to exit codes: 0 success, 1 failed verification
+// verdict, 2 bad input or usage, 3 a run that failed.
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
@@ -8,18 +9,15 @@
 #include <string>
 #include <vector>
 
+#include "commands/commands.hpp"
+#include "commands/exit_codes.hpp"
 #include "sift/coupling/case/case_reader.hpp"
-#include "sift/coupling/interop/interop_job.hpp"
-#include "sift/coupling/jobs.hpp"
 #include "sift/error.hpp"
-#include "sift/coupling/lammps/lammps_dem.hpp"
 #include "sift/version.hpp"
 
 namespace {
 
-constexpr int exit_ok = 0;
-constexpr int exit_usage = 2;
-constexpr int exit_failed_run = 3;
+using namespace sift::cli;
 
 struct CommonOptions {
   std::string case_path;
@@ -147,54 +145,46 @@ int main(int argc, char** argv) {
 
   try {
     if (*check) {
-      if (list_keys) {
-        fmt::print("{}", coupling::case_reference_markdown());
-        return exit_ok;
-      }
+      if (list_keys) return keys_command(stdout);
       if (check_o.case_path.empty()) {
         fmt::print(stderr, "sift check: a CASE file is required (or --keys)\n");
         return exit_usage;
       }
-      const auto c = coupling::read_case(check_o.case_path, check_o.sets);
-      // Where the case runs: a LAMMPS case needs lmp here (run and crosscheck ask the same).
-      if (c.engine == coupling::DemEngine::lammps) coupling::lammps::require_lmp();
-      fmt::print("# {}: valid\n{}\n{}", check_o.case_path, coupling::case_summary(c),
-                 coupling::format_case(c));
-      return exit_ok;
+      return check_command(check_o.case_path, check_o.sets, stdout);
     }
     if (*pde) {
       const auto c = coupling::read_case(pde_o.case_path, pde_o.sets);
-      coupling::JobOptions jo;
-      jo.output = pde_o.output.empty() ? default_output(pde_o.case_path, "_pde.h5") : pde_o.output;
-      jo.force = pde_o.force;
-      jo.quiet = pde_o.quiet;
-      return coupling::run_pde_job(c, jo);
+      coupling::OutputOptions oo;
+      oo.output = pde_o.output.empty() ? default_output(pde_o.case_path, "_pde.h5") : pde_o.output;
+      oo.force = pde_o.force;
+      oo.quiet = pde_o.quiet;
+      return pde_command(c, oo, stdout);
     }
     if (*run) {
       std::vector<std::string> sets = run_o.sets;
       if (threads > 0) sets.push_back(fmt::format("dem.threads={}", threads));
       const auto c = coupling::read_case(run_o.case_path, sets);
-      coupling::JobOptions jo;
-      jo.output = run_o.output.empty() ? default_output(run_o.case_path, ".h5") : run_o.output;
-      jo.force = run_o.force;
-      jo.quiet = run_o.quiet;
-      jo.resume = resume;
-      jo.report_dir = report_dir;
+      coupling::RunCaseOptions ro;
+      ro.output = run_o.output.empty() ? default_output(run_o.case_path, ".h5") : run_o.output;
+      ro.force = run_o.force;
+      ro.quiet = run_o.quiet;
+      ro.resume = resume;
+      ro.report_dir = report_dir;
       if (ranks > 0 && c.engine != coupling::DemEngine::lammps)
         throw ConfigError("--ranks", 0, "--ranks", std::to_string(ranks),
                           "MPI ranks are for the LAMMPS engine; sift's engine uses threads",
                           "--threads N, or --set dem.engine=\"lammps\"");
-      jo.ranks = ranks;
-      return coupling::run_case_job(c, jo);
+      ro.ranks = ranks;
+      return run_command(c, ro, stdout);
     }
     if (*cg) {
-      coupling::JobOptions jo;
-      jo.output = cg_o.output.empty() ? default_output(cg_inputs.front(), "_cg.h5") : cg_o.output;
-      jo.force = cg_o.force;
-      jo.quiet = cg_o.quiet;
+      coupling::OutputOptions oo;
+      oo.output = cg_o.output.empty() ? default_output(cg_inputs.front(), "_cg.h5") : cg_o.output;
+      oo.force = cg_o.force;
+      oo.quiet = cg_o.quiet;
       if (!cg_from.empty()) {
         const coupling::ForeignRun foreign{cg_from, cg_inputs, cg_contacts, cg_config, cg_o.sets};
-        return coupling::run_cg_from_job(foreign, jo);
+        return cg_from_command(foreign, oo, stdout);
       }
       if (cg_inputs.size() != 1 || !cg_contacts.empty() || !cg_config.empty()) {
         fmt::print(stderr, "sift cg: one RUN file (--contacts and --config need --from)\n");
@@ -204,12 +194,12 @@ int main(int argc, char** argv) {
         fmt::print(stderr, "error: {}: no such run file\n", cg_inputs.front());
         return exit_usage;
       }
-      return coupling::run_cg_job(cg_inputs.front(), cg_o.sets, jo);
+      return cg_command(cg_inputs.front(), cg_o.sets, oo, stdout);
     }
-    if (*sweep) return coupling::run_sweep_job(sweep_path, sweep_o);
+    if (*sweep) return sweep_command(sweep_path, sweep_o, stdout);
     if (*cross) {
       cross_o.plots = !cross_no_plots;
-      return coupling::run_crosscheck_job(cross_o);
+      return crosscheck_command(cross_o, stdout);
     }
   } catch (const ConfigError& e) {
     fmt::print(stderr, "error: {}\n", e.what());

@@ -65,7 +65,7 @@ struct Row {
   std::vector<double> wall_s, cg_s;
   std::vector<long> samples;
 
-  // One round: `steps` steps the way run_job takes them.
+  // One round: `steps` steps the way run_case takes them.
   void run() {
     dem::Engine& e = *engine;
     const double dt = e.dt();

@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 
+#include "sift/coupling/io/text_file.hpp"
 #include "sift/error.hpp"
 
 namespace sift::coupling {
@@ -141,15 +141,10 @@ void write_xdmf(const std::string& xdmf_path, const std::string& h5_path) {
         "      </Grid>\n",
         name, g.attr_double("time"), n, base);
   }
-  const std::string tmp = xdmf_path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw IoError(xdmf_path, "", "cannot write");
-    out << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n  <Domain>\n"
-           "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n"
-        << body << "    </Grid>\n  </Domain>\n</Xdmf>\n";
-  }
-  std::filesystem::rename(tmp, xdmf_path);
+  write_text_file(xdmf_path,
+                  "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n  <Domain>\n"
+                  "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n" +
+                      body + "    </Grid>\n  </Domain>\n</Xdmf>\n");
 }
 
 }  // namespace sift::coupling

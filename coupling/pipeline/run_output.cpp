@@ -4,9 +4,9 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 
 #include "sift/coupling/io/plot_script.hpp"
+#include "sift/coupling/io/text_file.hpp"
 #include "sift/error.hpp"
 
 namespace sift::coupling {
@@ -227,11 +227,7 @@ std::string summary_markdown(const Case& c, const Analysis& a, const DemRecord& 
 void write_report(const std::string& dir, const std::string& summary, const std::string& run_file,
                   bool quiet, bool plots) {
   std::filesystem::create_directories(dir);
-  {
-    std::ofstream out(dir + "/summary.md");
-    if (!out) throw IoError(dir + "/summary.md", "", "cannot write");
-    out << summary;
-  }
+  write_text_file(dir + "/summary.md", summary);
   if (plots) run_plot_script("plot_report.py", {run_file, dir}, quiet);
 }
 

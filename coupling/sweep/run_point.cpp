@@ -7,7 +7,7 @@
 #include <filesystem>
 
 #include "sift/coupling/io/checkpoint.hpp"
-#include "sift/coupling/jobs.hpp"
+#include "sift/coupling/workflows/run_case.hpp"
 #include "sift/error.hpp"
 
 namespace sift::coupling::sweep {
@@ -27,22 +27,23 @@ RunOutcome run_point(const Point& p, const std::string& out_dir, int rank, bool 
     o.status = RunStatus::skipped;
     return o;
   }
-  JobOptions jo;
-  jo.output = out;
-  jo.quiet = true;
-  jo.plots = reports;
-  jo.report_dir = (fs::path(out_dir) / (p.name + "_report")).string();
+  RunCaseOptions ro;
+  ro.output = out;
+  ro.quiet = true;
+  ro.plots = reports;
+  ro.report_dir = (fs::path(out_dir) / (p.name + "_report")).string();
   // An earlier attempt that got as far as a checkpoint continues from it; one that did not
   // starts again (force: its half-written .partial is replaced).
-  jo.resume = fs::exists(checkpoint_path(out)) && fs::exists(out + ".partial");
-  jo.force = true;
-  o.resumed = jo.resume;
+  ro.resume = fs::exists(checkpoint_path(out)) && fs::exists(out + ".partial");
+  ro.force = true;
+  o.resumed = ro.resume;
   const std::string log_path = (fs::path(out_dir) / (p.name + ".log")).string();
   std::FILE* log = std::fopen(log_path.c_str(), "a");
-  jo.out = log ? log : stdout;
   const auto start = std::chrono::steady_clock::now();
   try {
-    o.exit_code = run_case_job(p.resolved, jo);
+    const CaseRun run = run_case(p.resolved, ro);
+    if (log) fmt::print(log, "{}", run.summary);
+    o.exit_code = run.pass ? 0 : 1;
     o.status = RunStatus::done;
   } catch (const Interrupted& e) {
     o.status = RunStatus::interrupted;

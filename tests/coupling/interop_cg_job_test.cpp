@@ -10,7 +10,7 @@
 #include "cg/cg_test_frames.hpp"
 #include "coupling/interop_test_files.hpp"
 #include "sift/coupling/case/case_reader.hpp"
-#include "sift/coupling/interop/interop_job.hpp"
+#include "sift/coupling/workflows/coarse_grain_again.hpp"
 #include "sift/coupling/io/frames_writer.hpp"
 #include "sift/coupling/io/run_file.hpp"
 #include "sift/h5/h5.hpp"
@@ -48,13 +48,16 @@ TEST_CASE("interop: sift cg --from mercurydpm gives the /cg of sift cg on the sa
       << case_text
       << "[interop]\nspecies = { \"0\" = \"small\", \"1\" = \"large\", \"2\" = \"base\" }\n";
 
-  JobOptions o;
+  OutputOptions o;
   o.quiet = true;
   o.force = true;
   o.output = (dir / "a.h5").string();
-  REQUIRE(run_cg_job(run, {}, o) == 0);
+  const CgRun a = coarse_grain_stored(run, {}, o);
   o.output = (dir / "b.h5").string();
-  REQUIRE(run_cg_from_job(ForeignRun{"mercurydpm", {stem}, {}, config, {}}, o) == 0);
+  const CgRun b = coarse_grain_foreign(ForeignRun{"mercurydpm", {stem}, {}, config, {}}, o);
+  CHECK(a.frames == 11);
+  CHECK(b.frames == 11);
+  CHECK(a.used == b.used);
 
   sift::h5::File fa((dir / "a.h5").string(), sift::h5::File::Mode::read_only);
   sift::h5::File fb((dir / "b.h5").string(), sift::h5::File::Mode::read_only);

@@ -1,17 +1,17 @@
-// `sift sweep SWEEP.toml` (under `mpirun -n N` or alone): validate every run of the study, skip
-// those already complete, spread the rest over the ranks, then summarise on rank 0.
+#include "sift/coupling/workflows/run_sweep.hpp"
+
 #include <fmt/core.h>
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 
 #include "sift/coupling/case/case_reader.hpp"
 #include "sift/coupling/io/output_lock.hpp"
 #include "sift/coupling/io/plot_script.hpp"
 #include "sift/coupling/io/run_file.hpp"
-#include "sift/coupling/jobs.hpp"
+#include "sift/coupling/io/text_file.hpp"
+#include "sift/coupling/case/case_summary.hpp"
 #include "sift/coupling/sweep/dispatch.hpp"
 #include "sift/coupling/sweep/run_point.hpp"
 #include "sift/coupling/sweep/sweep_plan.hpp"
@@ -48,32 +48,37 @@ void check_existing(const Plan& plan, const std::string& dir) {
 }
 
 // `--dry-run`: the runs, what each costs, and what the whole study costs on R ranks.
-int print_plan(const Plan& plan, const std::string& dir, std::FILE* out) {
+SweepRun planned(const Plan& plan, const std::string& dir) {
   double total = 0, longest = 0;
-  fmt::print(out, "# sweep {}: {} runs of {}, {} thread(s) each, into {}/\n", plan.sweep_file,
-             plan.points.size(), plan.base, plan.threads_per_rank, dir);
+  SweepRun r;
+  r.status = SweepRun::Status::planned;
+  r.runs = plan.points.size();
+  std::string& out = r.text;
+  out += fmt::format("# sweep {}: {} runs of {}, {} thread(s) each, into {}/\n", plan.sweep_file,
+                     plan.points.size(), plan.base, plan.threads_per_rank, dir);
   for (const auto& p : plan.points) {
     const double s = estimated_dem_work(p.resolved).seconds;
     total += s;
     longest = std::max(longest, s);
-    fmt::print(out, "{:<40} ~{:>9.0f} s{}\n", p.name, s,
-               fs::exists(run_file_of(dir, p)) ? "  (complete)" : "");
+    const bool complete = fs::exists(run_file_of(dir, p));
+    r.complete += complete;
+    out += fmt::format("{:<40} ~{:>9.0f} s{}\n", p.name, s, complete ? "  (complete)" : "");
   }
-  fmt::print(out, "# total ~{:.3g} h of DEM; with dynamic hand-out, R ranks take about "
-                  "max(total / R, longest run = {:.3g} h):\n",
-             total / 3600, longest / 3600);
-  for (int r : {1, 2, 4, 8, 16, 32, 64})
-    if (r <= static_cast<int>(plan.points.size()))
-      fmt::print(out, "#   {:>3} ranks ({:>4} cores): ~{:.3g} h\n", r, r * plan.threads_per_rank,
-                 std::max(total / r, longest) / 3600);
-  return 0;
+  out += fmt::format("# total ~{:.3g} h of DEM; with dynamic hand-out, R ranks take about "
+                     "max(total / R, longest run = {:.3g} h):\n",
+                     total / 3600, longest / 3600);
+  for (int ranks : {1, 2, 4, 8, 16, 32, 64})
+    if (ranks <= static_cast<int>(plan.points.size()))
+      out += fmt::format("#   {:>3} ranks ({:>4} cores): ~{:.3g} h\n", ranks,
+                         ranks * plan.threads_per_rank, std::max(total / ranks, longest) / 3600);
+  return r;
 }
 
 }  // namespace
 
-int run_sweep_job(const std::string& sweep_file, const SweepOptions& o) {
+SweepRun run_sweep(const std::string& sweep_file, const SweepOptions& o) {
   const std::string dir = o.output_dir.empty() ? default_dir(sweep_file) : o.output_dir;
-  if (o.dry_run) return print_plan(read_plan(sweep_file, o.threads), dir, o.out);
+  if (o.dry_run) return planned(read_plan(sweep_file, o.threads), dir);
   // The output folder and the summary's paths, checked before any run starts.
   check_output_dir(dir, o.output_dir.empty() ? "the sweep's output folder" : "-o");
   if (fs::is_directory(dir)) {
@@ -102,7 +107,9 @@ int run_sweep_job(const std::string& sweep_file, const SweepOptions& o) {
     }
     if (!mpi.broadcast(root ? ok : 1) || !ok) {
       if (root && error) throw *error;
-      return 2;
+      SweepRun r;
+      r.status = SweepRun::Status::refused;
+      return r;
     }
 
     std::size_t complete = 0;
@@ -123,15 +130,18 @@ int run_sweep_job(const std::string& sweep_file, const SweepOptions& o) {
           if (r.status == RunStatus::interrupted) interrupted = true;
         });
     progress.finish();
-    if (!root) return 0;
+    SweepRun r;
+    r.runs = plan.points.size();
+    if (!root) {
+      r.status = SweepRun::Status::helper_rank;
+      return r;
+    }
     if (interrupted) {
-      fmt::print(stderr, "sweep: interrupted; {} of {} runs complete. Run the same command again to "
-                         "resume (complete runs are skipped, unfinished ones continue from their "
-                         "checkpoints).\n",
-                 std::count_if(plan.points.begin(), plan.points.end(),
-                               [&](const Point& p) { return fs::exists(run_file_of(dir, p)); }),
-                 plan.points.size());
-      return 3;
+      r.status = SweepRun::Status::interrupted;
+      r.complete = static_cast<std::size_t>(
+          std::count_if(plan.points.begin(), plan.points.end(),
+                        [&](const Point& p) { return fs::exists(run_file_of(dir, p)); }));
+      return r;
     }
     summary = summarise(plan, dir, outcomes);
   }
@@ -139,21 +149,17 @@ int run_sweep_job(const std::string& sweep_file, const SweepOptions& o) {
   const std::string h5_path = (fs::path(dir) / "summary.h5").string();
   write_summary_h5(h5_path, plan, *summary);
   const std::string table = summary_table(plan, *summary);
-  {
-    std::ofstream md(fs::path(dir) / "summary.md");
-    if (!md) throw IoError((fs::path(dir) / "summary.md").string(), "", "cannot write");
-    md << table;
-  }
+  write_text_file((fs::path(dir) / "summary.md").string(), table);
   run_plot_script("plot_sweep.py", {h5_path, (fs::path(dir) / "plots").string()}, o.quiet);
-  fmt::print(o.out, "{}\nsummary: {}\n", table, h5_path);
-  // The last line says what the exit status means: under mpirun a non-zero status is followed by
-  // the launcher's own banner, which reads like a crash (docs/sweep.md).
-  const int status = summary->failed > 0 ? 3 : summary->verdict_fail > 0 ? 1 : 0;
-  fmt::print(o.out, "sweep: {} runs, {} complete, {} failed, {} verdict(s) failed, exit {}\n",
-             plan.points.size(), summary->done + summary->skipped, summary->failed,
-             summary->verdict_fail, status);
-  std::fflush(o.out);
-  return status;
+  SweepRun r;
+  r.status = SweepRun::Status::summarised;
+  r.text = table;
+  r.summary_h5 = h5_path;
+  r.runs = plan.points.size();
+  r.complete = static_cast<std::size_t>(summary->done + summary->skipped);
+  r.failed = static_cast<std::size_t>(summary->failed);
+  r.verdict_failed = static_cast<std::size_t>(summary->verdict_fail);
+  return r;
 }
 
 }  // namespace sift::coupling

@@ -1,4 +1,4 @@
-#include "sift/coupling/pde_output.hpp"
+#include "sift/coupling/io/pde_output.hpp"
 
 namespace sift::coupling {
 

@@ -1,6 +1,7 @@
-// `sift run`: DEM with on-the-fly coarse-graining -> fits -> seeded PDE -> comparison -> verdict,
-// into one run file, with checkpoints (every checkpoint_interval wall seconds, on SIGINT/SIGTERM,
-// and at the end) from which `--resume` continues bitwise.
+// `sift run`'s work. Checkpoints are written every checkpoint_interval wall seconds, on
+// SIGINT/SIGTERM and at the end; `--resume` continues from them bitwise.
+#include "sift/coupling/workflows/run_case.hpp"
+
 #include <fmt/core.h>
 
 #include <atomic>
@@ -14,10 +15,9 @@
 #include "sift/coupling/io/frames_writer.hpp"
 #include "sift/coupling/io/output_lock.hpp"
 #include "sift/coupling/io/run_file.hpp"
-#include "sift/coupling/jobs.hpp"
 #include "sift/coupling/lammps/lammps_dem.hpp"
 #include "sift/version.hpp"
-#include "sift/coupling/pde_output.hpp"
+#include "sift/coupling/io/pde_output.hpp"
 #include "sift/coupling/pipeline/analysis.hpp"
 #include "sift/coupling/pipeline/engine_frame.hpp"
 #include "sift/coupling/pipeline/overlap_record.hpp"
@@ -119,7 +119,7 @@ DemRecord record_of(const dem::Engine& engine, const Case& c) {
 }
 
 // sift's own engine, with on-the-fly coarse-graining, stored frames and checkpoints.
-DemRecord run_sift_dem(const Case& c, const JobOptions& o, RunFile& out, cg::CgAccumulator& acc,
+DemRecord run_sift_dem(const Case& c, const RunCaseOptions& o, RunFile& out, cg::CgAccumulator& acc,
                        LoopState& loop) {
   const std::string ckpt = checkpoint_path(o.output);
   const h5::Group root = out.root();
@@ -231,7 +231,7 @@ DemRecord run_sift_dem(const Case& c, const JobOptions& o, RunFile& out, cg::CgA
 
 }  // namespace
 
-int run_case_job(const Case& c, const JobOptions& o) {
+CaseRun run_case(const Case& c, const RunCaseOptions& o) {
   const std::string ckpt = checkpoint_path(o.output);
   // Every output path is checked before the DEM starts, not found wrong after it.
   check_output_file(o.output, "-o");
@@ -327,9 +327,8 @@ int run_case_job(const Case& c, const JobOptions& o) {
   const std::string summary =
       summary_markdown(c, a, rec, o.output) + overlap_summary(c, loop.overlap, windows);
   write_report(report, summary, o.output, o.quiet, o.plots);
-  fmt::print(o.out, "{}", summary);
-  const bool pass = a.state == FlowState::steady && (a.one_species || (a.comparison && a.comparison->pass));
-  return pass ? 0 : 1;
+  return CaseRun{summary,
+                 a.state == FlowState::steady && (a.one_species || (a.comparison && a.comparison->pass))};
 }
 
 }  // namespace sift::coupling

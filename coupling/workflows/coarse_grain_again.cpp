@@ -1,8 +1,5 @@
-// `sift cg RUN.h5 [--set cg.key=value]...`: coarse-grain the frames stored in a run file again,
-// with the run's case and other [cg] settings, into a new run file with /cg and /fit. The frames
-// go through the same accumulator as in the run, so the same samples give the same numbers.
-// `sift cg --from FORMAT ...`: the same for another code's run (MercuryDPM, LAMMPS, LIGGGHTS), its
-// frames read by coupling/interop into the same Frames (docs/interop.md).
+#include "sift/coupling/workflows/coarse_grain_again.hpp"
+
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -11,11 +8,9 @@
 
 #include "sift/coupling/case/case_reader.hpp"
 #include "sift/coupling/interop/frame_source.hpp"
-#include "sift/coupling/interop/interop_job.hpp"
 #include "sift/coupling/io/cg_output.hpp"
 #include "sift/coupling/io/frames_writer.hpp"
 #include "sift/coupling/io/run_file.hpp"
-#include "sift/coupling/jobs.hpp"
 #include "sift/coupling/pipeline/analysis.hpp"
 #include "sift/coupling/pipeline/run_output.hpp"
 #include "sift/error.hpp"
@@ -91,8 +86,8 @@ void check_stored_frame(const cg::Frame& f, const std::string& run_file, const s
 
 }  // namespace
 
-int run_cg_job(const std::string& run_file, const std::vector<std::string>& sets,
-               const JobOptions& o) {
+CgRun coarse_grain_stored(const std::string& run_file, const std::vector<std::string>& sets,
+                          const OutputOptions& o) {
   for (const auto& s : sets)
     if (s.rfind("cg.", 0) != 0)
       throw ConfigError("--set", 0, s.substr(0, s.find('=')), "",
@@ -142,12 +137,10 @@ int run_cg_job(const std::string& run_file, const std::vector<std::string>& sets
   out.root().set_attr("source_run", run_file);
   write_cg_and_fit(out, c, acc);
   out.commit();
-  fmt::print(o.out, "cg: {} of {} stored frames sampled into {} windows; wrote {}\n", used,
-             names.size(), acc.results().size(), out.path());
-  return 0;
+  return CgRun{out.path(), "stored", static_cast<long>(names.size()), used, acc.results().size()};
 }
 
-int run_cg_from_job(const ForeignRun& run, const JobOptions& o) {
+CgRun coarse_grain_foreign(const ForeignRun& run, const OutputOptions& o) {
   using namespace interop;
   OutputLock lock = claim_output(o.output, o.force);  // before the work, not after it
   const Format format = parse_format(run.format);
@@ -197,9 +190,7 @@ int run_cg_from_job(const ForeignRun& run, const JobOptions& o) {
   out.root().set_attr("source_run", files);
   write_cg_and_fit(out, c, acc);
   out.commit();
-  fmt::print(o.out, "cg: {} of {} {} frames sampled into {} windows; wrote {}\n", used, frames,
-             format_name(format), acc.results().size(), out.path());
-  return 0;
+  return CgRun{out.path(), format_name(format), frames, used, acc.results().size()};
 }
 
 }  // namespace sift::coupling

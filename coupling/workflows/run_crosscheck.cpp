@@ -1,17 +1,15 @@
-// `sift crosscheck CASE`: the case on sift's engine and on LAMMPS, --seeds N realisations each,
-// then the statistics compared (coupling/crosscheck/comparison.hpp) into DIR/summary.md, a
-// table on stdout and plots; exit 0 when the engines agree, 1 when they do not.
+#include "sift/coupling/workflows/run_crosscheck.hpp"
+
 #include <fmt/core.h>
 
-#include <cstdio>
 #include <filesystem>
-#include <memory>
 
 #include "sift/coupling/case/case_reader.hpp"
 #include "sift/coupling/crosscheck/run_summary.hpp"
 #include "sift/coupling/io/plot_script.hpp"
 #include "sift/coupling/io/run_file.hpp"
-#include "sift/coupling/jobs.hpp"
+#include "sift/coupling/io/text_file.hpp"
+#include "sift/coupling/workflows/run_case.hpp"
 #include "sift/coupling/lammps/lammps_dem.hpp"
 #include "sift/error.hpp"
 
@@ -20,10 +18,6 @@ namespace sift::coupling {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct FileCloser {
-  void operator()(std::FILE* f) const { if (f) std::fclose(f); }
-};
 
 // A run of the crosscheck's folder is reused when complete and made from the same case (threads
 // aside; a crosscheck started again continues where it stopped); one from another case is refused.
@@ -37,7 +31,7 @@ bool reusable(const std::string& path, const Case& c) {
 
 }  // namespace
 
-int run_crosscheck_job(const CrosscheckOptions& o) {
+CrosscheckRun run_crosscheck(const CrosscheckOptions& o) {
   if (o.seeds < 1) throw ConfigError("--seeds", 0, "--seeds", std::to_string(o.seeds), "no runs", ">= 1");
   const std::string dir = o.output_dir.empty()
                               ? fs::path(o.case_path).stem().string() + "_crosscheck"
@@ -73,16 +67,14 @@ int run_crosscheck_job(const CrosscheckOptions& o) {
     if (!reusable(p.path, p.c)) {
       if (!o.quiet) fmt::print(stderr, "crosscheck: {} (engine {}, seed {})\n", p.path, p.engine, p.c.dem.seed);
       const std::string log = p.path.substr(0, p.path.size() - 3) + ".log";
-      std::unique_ptr<std::FILE, FileCloser> out(std::fopen(log.c_str(), "w"));
-      if (!out) throw IoError(log, "", "cannot write");
-      JobOptions jo;
-      jo.output = p.path;
-      jo.force = true;  // a .partial of an interrupted attempt is started over
-      jo.quiet = o.quiet;
-      jo.plots = false;
-      jo.ranks = p.engine == "lammps" ? o.ranks : 0;
-      jo.out = out.get();
-      run_case_job(p.c, jo);  // a failed verdict is a result here, not a failure
+      RunCaseOptions ro;
+      ro.output = p.path;
+      ro.force = true;  // a .partial of an interrupted attempt is started over
+      ro.quiet = o.quiet;
+      ro.plots = false;
+      ro.ranks = p.engine == "lammps" ? o.ranks : 0;
+      // A failed verdict is a result here, not a failure; the run's summary goes to its log.
+      write_text_file(log, run_case(p.c, ro).summary);
     }
     (p.engine == "sift" ? sift_runs : lammps_runs).push_back(crosscheck::read_run_summary(p.path));
     files.push_back(p.path);
@@ -98,17 +90,11 @@ int run_crosscheck_job(const CrosscheckOptions& o) {
     md += "\n\n";
   }
   md += crosscheck::markdown(verdict, "sift", "lammps");
-  {
-    std::FILE* f = std::fopen((dir + "/summary.md").c_str(), "w");
-    if (!f) throw IoError(dir + "/summary.md", "", "cannot write");
-    std::fputs(md.c_str(), f);
-    std::fclose(f);
-  }
+  write_text_file(dir + "/summary.md", md);
   std::vector<std::string> args = {dir};
   args.insert(args.end(), files.begin(), files.end());
   if (o.plots) run_plot_script("plot_crosscheck.py", args, o.quiet);
-  fmt::print(o.out, "{}", md);
-  return verdict.agree ? 0 : 1;
+  return CrosscheckRun{md, verdict.agree};
 }
 
 }  // namespace sift::coupling

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "sift/coupling/jobs.hpp"
+#include "sift/coupling/case/case_summary.hpp"
 
 namespace sift::coupling {
 

@@ -1,0 +1,12 @@
+#pragma once
+// Small text outputs (summaries, logs, XDMF indexes) written whole or not at all: into PATH.tmp,
+// checked after the last byte and the close (a full disk fails there, not silently), then renamed
+// over PATH, so a reader never sees half a file and an old one survives a failed write.
+#include <string>
+
+namespace sift::coupling {
+
+// Throws IoError naming the path when the text cannot be written completely.
+void write_text_file(const std::string& path, const std::string& text);
+
+}  // namespace sift::coupling

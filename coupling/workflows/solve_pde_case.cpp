@@ -1,0 +1,35 @@
+#include "sift/coupling/workflows/solve_pde_case.hpp"
+
+#include <stdexcept>
+
+#include "sift/coupling/io/pde_output.hpp"
+#include "sift/coupling/io/run_file.hpp"
+#include "sift/error.hpp"
+#include "sift/progress.hpp"
+
+namespace sift::coupling {
+
+PdeRun solve_pde_case(const Case& c, const OutputOptions& o) {
+  RunFile out(o.output, o.force);
+  out.write_header(c);
+
+  Progress progress(Progress::detect_style(o.quiet));
+  progress.begin("pde", 0.0, c.units.to_user(c.pde.t_end, Dim::time));
+  PdeRun r;
+  try {
+    r.solution =
+        continuum::solve(c.pde, [&](double t) { progress.update(c.units.to_user(t, Dim::time)); });
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(c.path, 0, "pde", "", e.what(), "");
+  }
+  progress.finish();
+
+  r.exact = continuum::exact_solution_for(c.pde);
+  if (r.exact) r.errors = continuum::errors_against(r.solution, *r.exact, c.pde.h);
+  write_pde_group(out.root(), c.pde, c.units, r.solution, r.errors);
+  out.commit();
+  r.output = out.path();
+  return r;
+}
+
+}  // namespace sift::coupling
