@@ -1,4 +1,5 @@
-// Moments of one frame on a z-profile grid (DESIGN §3).
+// Moments of one frame on a z-profile grid (DESIGN §3): how the deposits of deposits.hpp (what a
+// particle or a contact line adds, the physics) are deposited, fast and in parallel.
 //
 // The contact stress is evaluated through the antiderivative L of the kernel. For a contact line
 // from a particle centre at height z_a to a point at z_b (branch vector b, b_z = z_a - z_b) carrying
@@ -40,6 +41,7 @@
 #endif
 
 #include "sift/cg/binned_points.hpp"
+#include "sift/cg/deposits.hpp"
 #include "sift/cg/kernels/kernel.hpp"
 #include "sift/cg/kernels/line_integral.hpp"
 #include "sift/error.hpp"
@@ -265,10 +267,6 @@ class FrameSampler {
                          : m_.channel(Moments::dsigma_c(slot, a));
   }
 
-  Eigen::Vector3d branch(const Eigen::Vector3d& r, const Eigen::Vector3d& point) const {
-    return f_.nearest_image(r - point);
-  }
-
   // The span of nodes a point term loops over: [k0, k0 + span_) covers every node where
   // L(z - z_p) is neither 0 nor 1. Points below the grid give an empty span starting at 0 (their
   // whole coefficient is a step at node 0), points above it an empty span at nz.
@@ -279,10 +277,13 @@ class FrameSampler {
     return {k0, k0 + span_};
   }
 
-  // Line of constituent v from a point at height z_a (start) to z_b (end), branch b = r_a - r_b,
-  // force f (on the particle at the start, divided by A): coefficients into start/end.
-  void add_line(int v, const Eigen::Vector3d& f, const Eigen::Vector3d& b, double z_a, double z_b,
-                Coef& start, Coef& end) {
+  // A contact line (deposits.hpp): its coefficient tensor T = f (x) b / b_z is subtracted at the
+  // start point and added at the end point; a line too flat for that form keeps only the alpha-z
+  // column there and has its x and y columns integrated directly.
+  void add_line(const ContactLine& line, Coef& start, Coef& end) {
+    const int v = line.v;
+    const Eigen::Vector3d &f = line.f, &b = line.b;
+    const double z_a = line.z_start, z_b = line.z_end;
     // Written out: this runs twice per contact, and the straight-line form compiles to a third
     // fewer instructions than loops over (a, col) did; the values and their rounding are the
     // same, t = f_a b_col / b_z term by term.
@@ -391,91 +392,80 @@ class FrameSampler {
     }
   }
 
+  // How a contact's lines (deposits.hpp) are deposited: each line's coefficients go to its
+  // start and end points; an end at a particle centre joins that particle's coefficients (own_
+  // for its own constituent, other_ for the other one), an end at the contact point becomes a
+  // point term there, unless the two lines' contact-point terms cancel.
   void add_contact(const Contact& ct) {
-    int i = ct.i;
-    int j = ct.j;
-    Eigen::Vector3d f = ct.force * inv_area_;
-    bool j_wall = j == Contact::floor_wall || f_.species[j] == base;
-    if (f_.species[i] == base) {
-      if (j_wall) return;  // base-base or base-wall: no flowing particle, no field
-      std::swap(i, j);
-      f = -f;
-      j_wall = true;
-    }
-    const int vi = f_.species[i];
-    const double zi = f_.position[i].z();
-    const double zc = ct.point.z();
-    const Eigen::Vector3d bi = branch(f_.position[i], ct.point);
-
-    if (j_wall) {
-      // Extended stress: segment r_i -> c_ij, then from c_ij straight down. The downward part
-      // adds f (1 - L(z - c_z)) to the alpha-z column, which cancels the segment's end term and
-      // leaves f as a constant (a step at the first node) minus f L(z - z_i) at the centre.
-      Coef end{};
-      add_line(vi, f, bi, zi, zc, own_[i], end);
-      for (int a = 0; a < 3; ++a) {
-        end[3 * a + 2] -= f[a];
-        step(vi, 3 * a + 2)[0] += f[a];
+    using Kind = ContactDeposit::Kind;
+    const ContactDeposit d = contact_deposit(ct, f_, split_, inv_area_);
+    const double zc = d.z_contact;
+    switch (d.kind) {
+      case Kind::none:
+        return;
+      case Kind::wall: {
+        // Extended line: segment r_i -> c_ij, then from c_ij straight down. The downward part
+        // adds f (1 - L(z - c_z)) to the alpha-z column, which cancels the segment's end term and
+        // leaves f as a constant (a step at the first node) minus f L(z - z_i) at the centre.
+        const ContactLine& l = d.line[0];
+        Coef end{};
+        add_line(l, own_[l.start], end);
+        for (int a = 0; a < 3; ++a) {
+          end[3 * a + 2] -= l.f[a];
+          step(l.v, 3 * a + 2)[0] += l.f[a];
+        }
+        if (max_abs(end) > 0.0) add_point(zc, l.v, &end, 0, nullptr, nullptr);
+        return;
       }
-      if (max_abs(end) > 0.0) add_point(zc, vi, &end, 0, nullptr, nullptr);
-      return;
-    }
-
-    const int vj = f_.species[j];
-    const double zj = f_.position[j].z();
-    const Eigen::Vector3d bj = branch(f_.position[j], ct.point);
-    const double sign_s = vi == small ? 1.0 : -1.0;  // beta^s gets +f when i is small
-
-    if (vi != vj && split_ == StressSplit::equal) {
-      // Half of the whole line r_i -> r_j to each constituent; then beta^v is the force at the
-      // average of the two centres' kernels, so the partial balances stay exact.
-      const Eigen::Vector3d half = 0.5 * f;
-      const Eigen::Vector3d rij = bi - bj;
-      add_line(vi, half, rij, zi, zj, own_[i], other_[j]);
-      add_line(vj, half, rij, zi, zj, other_[i], own_[j]);
-      has_other_[i] = has_other_[j] = 1;
-      beta_at_particle_[i] += sign_s * half;
-      beta_at_particle_[j] += sign_s * half;
-      return;
+      case Kind::interspecies_equal: {
+        // Both lines end at the other centre; beta^s at the average of the two centres' kernels,
+        // so the partial balances stay exact.
+        const ContactLine &li = d.line[0], &lj = d.line[1];
+        add_line(li, own_[li.start], other_[li.end]);
+        add_line(lj, other_[li.start], own_[li.end]);
+        has_other_[li.start] = has_other_[li.end] = 1;
+        beta_at_particle_[li.start] += d.beta_s;
+        beta_at_particle_[li.end] += d.beta_s;
+        return;
+      }
+      case Kind::same_species:
+      case Kind::interspecies:
+        break;
     }
 
     // Contact-point coefficients of the two lines. Their sum vanishes when c_ij is on the
     // centre line: exactly in the alpha-z column (f - f), to round-off in the others, and below
     // 1e-12 of the lines' own coefficients it is dropped.
+    const ContactLine &li = d.line[0], &lj = d.line[1];
     Coef at_i{}, at_j{}, sum{};
-    add_line(vi, f, bi, zi, zc, own_[i], at_i);
-    add_line(vj, -f, bj, zj, zc, own_[j], at_j);
+    add_line(li, own_[li.start], at_i);
+    add_line(lj, own_[lj.start], at_j);
     for (int q = 0; q < 9; ++q) sum[q] = at_i[q] + at_j[q];
+    const Eigen::Vector3d &bi = li.b, &bj = lj.b;
     const double scale_i = std::abs(bi.z()) >= steep_threshold * c_ ? 1.0 / std::abs(bi.z()) : 0;
     const double scale_j = std::abs(bj.z()) >= steep_threshold * c_ ? 1.0 / std::abs(bj.z()) : 0;
-    const double ref = f.cwiseAbs().maxCoeff() * (bi.head<2>().cwiseAbs().maxCoeff() * scale_i +
-                                                   bj.head<2>().cwiseAbs().maxCoeff() * scale_j);
+    const double ref = li.f.cwiseAbs().maxCoeff() * (bi.head<2>().cwiseAbs().maxCoeff() * scale_i +
+                                                      bj.head<2>().cwiseAbs().maxCoeff() * scale_j);
     const bool on_centre_line = max_abs(sum) <= 1e-12 * ref;
-    if (vi == vj) {
-      if (!on_centre_line) add_point(zc, vi, &sum, 0, nullptr, nullptr);
+    if (d.kind == Kind::same_species) {
+      if (!on_centre_line) add_point(zc, li.v, &sum, 0, nullptr, nullptr);
       return;
     }
     // Between species: the small line's coefficient to X; sigma^l then holds -X, and gets the
     // sum (the large line's coefficient minus -X) only if that does not vanish.
-    const Eigen::Vector3d beta = sign_s * f;
-    add_point(zc, cross, vi == small ? &at_i : &at_j, large, on_centre_line ? nullptr : &sum,
-              &beta);
+    add_point(zc, cross, li.v == small ? &at_i : &at_j, large, on_centre_line ? nullptr : &sum,
+              &d.beta_s);
   }
 
   void add_particle(std::size_t i, const Coef& own, const Coef* other,
                     const Eigen::Vector3d& beta) {
     const int v = f_.species[i];
     const double zi = f_.position[i].z();
-    const double m = f_.mass[i] * inv_area_;
-    const Eigen::Vector3d& u = f_.velocity[i];
-    const double w[10] = {m,
-                          m * u.x(), m * u.y(), m * u.z(),
-                          m * u.x() * u.x(), m * u.y() * u.y(), m * u.z() * u.z(),
-                          m * u.x() * u.y(), m * u.x() * u.z(), m * u.y() * u.z()};
+    const std::array<double, 10> w = particle_deposit(f_.mass[i] * inv_area_, f_.velocity[i]);
     if (bins_) {
       // rho, p, M2 and the contact stress of v are channels rho(v) .. rho(v) + 18: one deposit.
       double c[19];
-      std::copy(w, w + 10, c);
+      std::copy(w.begin(), w.end(), c);
       std::copy(own.begin(), own.end(), c + 10);
       bins_->add<19>(zi, Moments::rho(v), c);
       if (m_.gradients) {  // d p^v and d sigma^{c,v}_az are adjacent
