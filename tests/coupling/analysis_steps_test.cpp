@@ -1,13 +1,19 @@
-// The analysis steps on synthetic input whose answer is known by hand: the flow state and t_e
-// from a velocity history, the pooled q routes and their jackknife errors, the straight-line fit
-// of the centre-of-mass route, and the verdict's thresholds.
+// The analysis steps on synthetic input whose answer is known: the flow state and t_e from a
+// velocity history, the pooled q routes and their jackknife errors, the straight-line fit of the
+// centre-of-mass route, the profile measures, the PDE fit on a history the PDE made with known q
+// and D, the seeded comparison, and the verdict's thresholds.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <vector>
 
+#include "sift/coupling/case/case_reader.hpp"
 #include "sift/coupling/pipeline/flow_state.hpp"
+#include "sift/coupling/pipeline/pde_fit.hpp"
+#include "sift/coupling/pipeline/profile_measures.hpp"
 #include "sift/coupling/pipeline/q_routes.hpp"
+#include "sift/coupling/pipeline/seeded_comparison.hpp"
+#include "sift/coupling/pipeline/seeded_pde.hpp"
 #include "sift/coupling/pipeline/verdict.hpp"
 
 using namespace sift::coupling;
@@ -122,4 +128,94 @@ TEST_CASE("verdict: each [verify] threshold fails on its own, and all met pass",
   const Verdict both = judge({0.2, 0.2, 1.0, 1.0}, VerifyParams{});
   CHECK(both.reason.find("l1_max") != std::string::npos);
   CHECK(both.reason.find("com_max") != std::string::npos);
+}
+
+TEST_CASE("profile measures: segregation index, centre of mass and time to 90%, by hand",
+          "[pipeline]") {
+  // Large on top of small in four cells: centres of mass at 3/4 and 1/4 of h, S = 1.
+  const std::vector<double> layered{0, 0, 1, 1}, mixed{0.25, 0.25, 0.25, 0.25};
+  CHECK(segregation_index(layered) == Approx(1.0).epsilon(1e-15));
+  CHECK(segregation_index(mixed) == Approx(0.0).margin(1e-15));
+  CHECK(segregation_index(std::vector<double>{1, 1, 1, 1}) == 0.0);  // one species
+  // Cell centres of [0, 2] at 0.25, 0.75, 1.25, 1.75.
+  CHECK(centre_of_mass(layered, 2.0) == Approx(1.5).epsilon(1e-15));
+  CHECK(centre_of_mass(mixed, 2.0) == Approx(1.0).epsilon(1e-15));
+  CHECK(std::isnan(centre_of_mass(std::vector<double>{0, 0}, 2.0)));
+  // 90% of 1 between S = 0.5 at t = 1 and S = 1 at t = 2: t = 1.8; never reached: NaN.
+  CHECK(time_to_90({0, 1, 2}, {0, 0.5, 1}, 1.0) == Approx(1.8).epsilon(1e-14));
+  CHECK(std::isnan(time_to_90({0, 1, 2}, {0, 0.5, 0.8}, 1.0)));
+  CHECK(mean_of(std::vector<double>{1, 2, 6}) == Approx(3.0));
+  CHECK(std::isnan(mean_of(std::vector<double>{})));
+}
+
+namespace {
+
+// A case whose [pde] numerics are the defaults (the analysis reads only those).
+Case pde_case() { return read_case_text("[dem]\nangle = 25.0\n", "pde-fit-test"); }
+
+// The history a PDE with q, D makes from a homogeneous phi_l = 0.25 in a flow of depth h,
+// sampled at `times` on compare_cells cells, one row after another.
+std::vector<double> pde_history(const Case& c, double q, double D, double h,
+                                const std::vector<double>& times) {
+  const std::vector<double> phi0(compare_cells, 0.25);
+  return pde_rows(sift::continuum::solve(seeded_pde(c, q, D, h, phi0, times)), compare_cells);
+}
+
+}  // namespace
+
+TEST_CASE("PDE fit: recovers the q and D of a history the PDE made, from a start 2x off",
+          "[pipeline]") {
+  const Case c = pde_case();
+  const double q = 0.05, D = 0.02, h = 10.0;  // Peclet number q h / D = 25
+  std::vector<double> times;
+  for (int k = 1; k <= 10; ++k) times.push_back(20.0 * k);  // to t = h / q
+  const std::vector<double> target = pde_history(c, q, D, h, times);
+  const std::vector<double> phi0(compare_cells, 0.25);
+  const PdeFit fit = fit_pde(c, h, phi0, times, target, 0.5 * q);
+  CHECK(fit.converged);
+  CHECK(fit.q == Approx(q).epsilon(1e-4));
+  CHECK(fit.D == Approx(D).epsilon(1e-3));
+  // A history without noise has (almost) no scatter to turn into an error.
+  CHECK(fit.q_se < 1e-3 * q);
+  // Too little data: nothing fitted.
+  CHECK(std::isnan(fit_pde(c, h, phi0, {20.0}, {0.25}, q).q));
+}
+
+TEST_CASE("seeded comparison: the PDE's own history agrees with it; a history that stays mixed "
+          "does not rise", "[pipeline]") {
+  const Case c = pde_case();
+  const double q = 0.05, D = 0.02, h = 10.0, t_e = 3.0;
+  std::vector<double> t{t_e}, times;
+  for (int k = 1; k <= 10; ++k) {
+    times.push_back(20.0 * k);
+    t.push_back(t_e + 20.0 * k);
+  }
+  const std::vector<double> rows = pde_history(c, q, D, h, times);
+  std::vector<std::vector<double>> made{std::vector<double>(compare_cells, 0.25)}, mixed = made;
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    made.emplace_back(rows.begin() + k * compare_cells, rows.begin() + (k + 1) * compare_cells);
+    mixed.push_back(made.front());
+  }
+  const double S_ref = segregation_index(made.back());
+  const Comparison same = compare_seeded(c, q, D, h, t, made, S_ref);
+  REQUIRE(same.l1.size() == t.size());
+  CHECK(same.mean_l1 == Approx(0.0).margin(1e-12));
+  CHECK(same.max_com_error == Approx(0.0).margin(1e-12));
+  CHECK(same.rise_pde == Approx(same.rise_dem).epsilon(1e-12));
+  CHECK(same.rise_pde > 0.05 * h);  // the large particles rise
+  CHECK(same.t90_pde == Approx(time_to_90(t, [&] {
+          std::vector<double> S;
+          for (const auto& p : made) S.push_back(segregation_index(p));
+          return S;
+        }(), S_ref)).epsilon(1e-12));
+  REQUIRE(same.z.size() == static_cast<std::size_t>(compare_cells));
+  CHECK(same.z.front() == Approx(0.5 * h / compare_cells));
+
+  // A DEM that stays mixed: its centre of mass stays at h/2, the PDE's rises, L1 grows.
+  const Comparison off = compare_seeded(c, q, D, h, t, mixed, S_ref);
+  for (double z : off.com_dem) CHECK(z == Approx(0.5 * h).epsilon(1e-12));
+  CHECK(off.rise_dem == Approx(0.0).margin(1e-12));
+  CHECK(off.rise_pde == Approx(same.rise_pde).epsilon(1e-12));
+  CHECK(off.mean_l1 > 0.05);
+  CHECK(off.max_com_error == Approx(same.rise_pde / h).epsilon(1e-9));
 }

@@ -8,9 +8,10 @@
 //   3. q by the routes: eq. 9 from the fitted B and c and w_l - w = q <phi_s>_l (pooled over the
 //      windows from t_e to 90% segregation; pooled_q), the initial slope of the large particles'
 //      centre of mass (dz_l/dt = q phi_s0; fit_line, q_routes.hpp), and a nonlinear least-squares
-//      fit of the PDE to the DEM's phi_l(z, t) (q, and D);
+//      fit of the PDE to the DEM's phi_l(z, t) (q, and D; fit_pde, pde_fit.hpp);
 //   4. the PDE seeded with the case's q route and the fitted D from the DEM profile at t_e,
-//      compared window by window: L1 distance, centres of mass, time to 90% segregation;
+//      compared window by window: L1 distance, centres of mass, time to 90% segregation
+//      (compare_seeded, seeded_comparison.hpp; the measures in profile_measures.hpp);
 //   5. the verdict (judge, verdict.hpp).
 // Profiles are compared on the flow's own depth: each window's phi_l(z) is mapped from
 // [z_b, z_s] of that window onto [0, h] with h the mean depth after t_e.
@@ -23,6 +24,7 @@
 #include "sift/coupling/case/case.hpp"
 #include "sift/cg/accumulator.hpp"
 #include "sift/coupling/pipeline/flow_state.hpp"
+#include "sift/coupling/pipeline/seeded_comparison.hpp"
 #include "sift/fit/segregation_fit.hpp"
 
 namespace sift::coupling {
@@ -40,23 +42,6 @@ struct QRoutes {
   double q_pde = none, D_pde = none;     // least-squares fit of the PDE to the DEM history
   double q_pde_se = none, D_pde_se = none;
   bool pde_fit_converged = false;
-};
-
-struct Comparison {
-  std::vector<double> t;                     // window mid-times compared (from t_e)
-  std::vector<double> z;                     // PDE cell centres on [0, h]
-  std::vector<double> phi_dem, phi_pde;      // nt x nz
-  std::vector<double> l1, com_dem, com_pde;  // nt
-  double h = 0, q = 0, D = 0;
-  std::string q_source;                      // the route that gave q (verify.q_route)
-  double t90_dem = 0, t90_pde = 0;           // time to 90% segregation (NaN if not reached)
-  double mean_l1 = 0, max_com_error = 0;     // com error in units of h
-  double mean_w_rel = 0;
-  double rise_dem = 0, rise_pde = 0;         // centre-of-mass rise from t_e to the last window
-  bool pass = false;
-  std::string verdict_reason;
-  continuum::PdeParams pde_params;     // the seeded PDE (scaled units), for /pde
-  continuum::PdeSolution pde_solution;
 };
 
 struct Analysis {
