@@ -6,8 +6,10 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
+#include <limits>
 
 #include "sift/coupling/case/case_reader.hpp"
 #include "sift/coupling/io/cg_output.hpp"
@@ -55,6 +57,14 @@ class SignalGuard {
 struct LoopState {
   long next_frame = 0;
   OverlapRecord overlap;  // largest overlap per interval, for /dem and the summary
+  // The DEM's wall time: this process's since `started`, plus that of the segments before a
+  // resume (from the checkpoint; NaN for checkpoints that did not record it).
+  std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
+  double wall_before = 0.0;
+  double wall() const {
+    return wall_before +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  }
 };
 
 void save(const std::string& path, const Case& c, const dem::Engine& engine,
@@ -63,6 +73,7 @@ void save(const std::string& path, const Case& c, const dem::Engine& engine,
     acc.save(root.require_group("cg_accumulator"));
     root.set_attr("next_frame", static_cast<std::int64_t>(loop.next_frame));
     root.write("peak_overlap", loop.overlap.peak);
+    root.set_attr("dem_wall_s", loop.wall());
   });
 }
 
@@ -131,13 +142,17 @@ DemRecord run_sift_dem(const Case& c, const RunCaseOptions& o, RunFile& out, cg:
       acc.restore(g.open_group("cg_accumulator"));
       loop.next_frame = g.attr_int64("next_frame");
       if (g.exists("peak_overlap")) loop.overlap.peak = g.read_double("peak_overlap");
+      loop.wall_before = g.has_attr("dem_wall_s") ? g.attr_double("dem_wall_s")
+                                                  : std::numeric_limits<double>::quiet_NaN();
     });
     refuse_changed_case(stored_case, c, ckpt);
     engine.restore_state(s);
   } else {
     if (c.dem.settle_speed > 0) loop.overlap.settle = settle(engine, c, o.quiet);
   }
-  const long long first_step = engine.step_count();
+  // Steps counted in the rate: all of them when the wall time of earlier segments is known.
+  const long long first_step = std::isnan(loop.wall_before) ? engine.step_count() : 0;
+  if (std::isnan(loop.wall_before)) loop.wall_before = 0.0;
   write_dem_attributes(root, c, record_of(engine, c));
   if (loop.overlap.settle) write_settle_attributes(root, c, *loop.overlap.settle);
   out.flush();
@@ -273,7 +288,7 @@ CaseRun run_case(const Case& c, const RunCaseOptions& o) {
                                std::max(1.0, std::ceil(c.dem.t_end / loop.overlap.interval - 1e-9))),
                            0.0);
   DemRecord rec;
-  const auto dem_start = std::chrono::steady_clock::now();
+  loop.started = std::chrono::steady_clock::now();
   if (c.engine == DemEngine::lammps) {
     lammps::RunOptions lo;
     lo.ranks = std::max(1, o.ranks);
@@ -294,9 +309,10 @@ CaseRun run_case(const Case& c, const RunCaseOptions& o) {
     rec = run_sift_dem(c, o, out, acc, loop);
   }
   {
-    // The DEM's wall time with its on-the-fly coarse-graining (of this process's part of the
-    // run: a resumed run counts from the resume), and its rate over all particles.
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - dem_start).count();
+    // The DEM's wall time with its on-the-fly coarse-graining, over every segment of a resumed
+    // run (a checkpoint written before dem_wall_s was recorded: from the resume on), and its
+    // rate over all particles.
+    const double wall = loop.wall();
     const h5::Group g = root.require_group("dem");
     g.set_attr("wall_s", wall);
     g.set_attr("particle_steps_per_s", static_cast<double>(rec.n_flow + rec.n_base) *

@@ -155,10 +155,27 @@ TEST_CASE("an interrupted run resumed from its checkpoint matches an uninterrupt
   REQUIRE_FALSE(fs::exists(b));  // interrupted: no complete file under the final name
   CHECK(fs::exists(b + ".partial"));
   CHECK(fs::exists(ckpt));
+  double wall_interrupted = 0;
+  {
+    sift::h5::File c(ckpt.string(), sift::h5::File::Mode::read_only);
+    wall_interrupted = c.root().attr_double("dem_wall_s");
+  }
+  CHECK(wall_interrupted > 0);
   const auto rb = run_sift("run " + case_path("quick.toml") + " -o " + b + opts + " --resume");
   INFO(rb.output);
   REQUIRE(fs::exists(b));
   sift::h5::File fa(a, sift::h5::File::Mode::read_only), fb(b, sift::h5::File::Mode::read_only);
+  {
+    // The record of the resumed run covers both segments: its wall time includes the
+    // interrupted one, and its rate counts every step.
+    const auto d = fb.root().open_group("dem");
+    const double wall = d.attr_double("wall_s");
+    CHECK(wall > wall_interrupted);
+    const double particles = static_cast<double>(d.attr_int64("n_small") + d.attr_int64("n_large") +
+                                                 d.attr_int64("n_base"));
+    const double steps = d.attr_double("particle_steps_per_s") * wall / particles;
+    CHECK(steps == Approx(160.0 / d.attr_double("dt")).epsilon(1e-6));
+  }
   for (const char* obj : {"cg/rho_l", "cg/stress", "cg/beta_l", "cg/velocity_l", "fit/B",
                           "dem/frames/000007/position", "dem/frames/000007/velocity"}) {
     INFO(obj);
