@@ -1,0 +1,127 @@
+#!/usr/bin/python3
+"""The seed paper's numbers beside sift's, one column per scene, several seeds per scene:
+B (eq. 15) and B_ls in the steady window, B_kin, B with the equal split, t_e, the time to 90%
+segregation, q by every route and the verdict. A scene's value is the mean over its seeds
+± the seed spread (standard error of the mean, s/sqrt(n)); [b] is the mean block error of one run
+(the uncertainty within a run). With one seed only the block error is given.
+
+Usage: scripts/paper_table.py LABEL=RUN.h5[,RUN.h5...] ... [--equal LABEL=CG.h5[,CG.h5...]]
+  RUN.h5: `sift run` files of one scene (seeds); CG.h5: `sift cg RUN.h5 --set cg.split="equal"`
+  files of the same runs (for B with the equal split). Markdown on stdout.
+(Debian python3-numpy, python3-h5py.)"""
+import sys
+
+import h5py
+import numpy as np
+
+# Weinhart, Luding & Thornton (2013), d_l/d_s = 1.5 (docs/verification.md, first table).
+PAPER = {
+    "B": "≈ 0.02",
+    "B_ls": "—",
+    "B_kin": "≈ −0.38",
+    "B_equal": "≈ 0.1",
+    "u_mean": "—",
+    "t_e": "≈ 2.5 s",
+    "t90_dem": "≈ 30 s (complete)",
+    "t90_pde": "—",
+    "q_eq9": "—",
+    "q_wrel": "—",
+    "q_com": "—",
+    "q_pde_fit": "—",
+    "D_pde_fit": "—",
+    "mean_l1": "—",
+    "verdict": "—",
+}
+
+ROWS = [
+    ("B", "B (eq. 15), steady"),
+    ("B_ls", "B_ls, steady"),
+    ("B_kin", "B_kin, steady"),
+    ("B_equal", "B with the equal split, steady"),
+    ("u_mean", "mean velocity, steady [m/s]"),
+    ("t_e", "equilibration time t_e [s]"),
+    ("t90_dem", "90% segregation, DEM [s]"),
+    ("t90_pde", "90% segregation, seeded PDE [s]"),
+    ("q_eq9", "q, eq. 9 (pooled B, c) [mm/s]"),
+    ("q_wrel", "q, w_l − w = q ⟨φ_s⟩_l [mm/s]"),
+    ("q_com", "q, centre-of-mass slope [mm/s]"),
+    ("q_pde_fit", "q, PDE least squares [mm/s]"),
+    ("D_pde_fit", "D, PDE least squares [mm²/s]"),
+    ("mean_l1", "mean L1(φ_l DEM, seeded PDE)"),
+    ("verdict", "verdict"),
+]
+
+SCALE = {"q_eq9": 1e3, "q_wrel": 1e3, "q_com": 1e3, "q_pde_fit": 1e3, "D_pde_fit": 1e6}
+
+
+def steady(f, name):
+    s = f["fit/steady"].attrs
+    return float(s[name]), float(s.get(name + "_se", np.nan))
+
+
+def run_values(path):
+    """One run's values: name -> (value, block error)."""
+    with h5py.File(path, "r") as f:
+        v = {name: steady(f, name) for name in ("B", "B_ls", "B_kin", "u_mean")}
+        fit, cmp = f["fit"].attrs, f["compare"].attrs if "compare" in f else {}
+        v["t_e"] = (float(fit["t_e"]), np.nan)
+        for name in ("q_eq9", "q_wrel", "q_com", "q_pde_fit", "D_pde_fit"):
+            v[name] = (float(fit[name]) * SCALE[name], float(fit.get(name + "_se", np.nan)) * SCALE[name])
+        for name in ("t90_dem", "t90_pde", "mean_l1"):
+            v[name] = (float(cmp[name]) if name in cmp else np.nan, np.nan)
+        v["verdict"] = str(cmp.get("verdict", "none"))
+        return v
+
+
+def cell(values):
+    """Mean ± seed spread [mean block error] over the seeds' (value, block error) pairs."""
+    x = np.array([a for a, _ in values], dtype=float)
+    b = np.array([e for _, e in values], dtype=float)
+    ok = np.isfinite(x)
+    if not ok.any():
+        return "n/a"
+    x, b = x[ok], b[ok]
+    digits = lambda y: f"{y:.3g}"
+    block = f" [b {digits(np.nanmean(b))}]" if np.isfinite(b).any() else ""
+    if len(x) == 1:
+        return (f"{digits(x[0])} ± {digits(b[0])}" if np.isfinite(b[0]) else digits(x[0])) + " (1 seed)"
+    spread = np.std(x, ddof=1) / np.sqrt(len(x))
+    return f"{digits(x.mean())} ± {digits(spread)}{block} ({len(x)} seeds)"
+
+
+def parse(args):
+    scenes, equal, target = {}, {}, None
+    for a in args:
+        if a == "--equal":
+            target = equal
+            continue
+        label, paths = a.split("=", 1)
+        (scenes if target is None else equal)[label] = paths.split(",")
+    return scenes, equal
+
+
+def main(args):
+    scenes, equal = parse(args)
+    runs = {label: [run_values(p) for p in paths] for label, paths in scenes.items()}
+    for label, paths in equal.items():
+        eq = []
+        for p in paths:
+            with h5py.File(p, "r") as f:
+                eq.append(steady(f, "B"))
+        for v, e in zip(runs.get(label, []), eq):
+            v["B_equal"] = e
+    labels = list(runs)
+    print("| quantity | paper (d_l/d_s = 1.5) | " + " | ".join(labels) + " |")
+    print("|---|---|" + "---|" * len(labels))
+    for name, text in ROWS:
+        cells = []
+        for label in labels:
+            if name == "verdict":
+                cells.append(", ".join(v["verdict"] for v in runs[label]))
+            else:
+                cells.append(cell([v.get(name, (np.nan, np.nan)) for v in runs[label]]))
+        print(f"| {text} | {PAPER[name]} | " + " | ".join(cells) + " |")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

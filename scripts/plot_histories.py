@@ -1,0 +1,48 @@
+#!/usr/bin/python3
+"""Histories of several runs on one set of axes, per transient window with block errors: the
+separation of the centres of mass z̄^l − z̄^s(t) and the mean downslope velocity u(t).
+Usage: scripts/plot_histories.py OUT_PREFIX LABEL=RUN.h5 ...
+  writes OUT_PREFIX_segregation.png and OUT_PREFIX_velocity.png
+(Debian python3-matplotlib, python3-h5py.)"""
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def main(prefix, args):
+    runs = []
+    for a in args:
+        label, path = a.split("=", 1)
+        with h5py.File(path, "r") as f:
+            fit = f["fit"]
+            si = f.attrs.get("units", "scaled") == "SI"
+            runs.append((label, si, np.asarray(fit["t"]),
+                         np.asarray(fit["com_l"]) - np.asarray(fit["com_s"]),
+                         np.hypot(np.asarray(fit["com_l_se"]), np.asarray(fit["com_s_se"])),
+                         np.asarray(fit["u_mean"]), np.asarray(fit["u_mean_se"])))
+    si = all(r[1] for r in runs)
+    t_unit, z_unit, u_unit = ("s", "mm", "m/s") if si else ("√(d_s/g)", "d_s", "√(g d_s)")
+    z_scale = 1e3 if si else 1.0
+    for what, ylabel, index in (("segregation", r"$\bar z^l - \bar z^s$" + f" [{z_unit}]", 3),
+                                ("velocity", f"mean velocity [{u_unit}]", 5)):
+        fig, ax = plt.subplots(figsize=(6, 3.6))
+        for r in runs:
+            y, e = r[index], r[index + 1]
+            scale = z_scale if what == "segregation" else 1.0
+            ax.plot(r[2], y * scale, "-", lw=1, label=r[0])
+            ax.fill_between(r[2], (y - e) * scale, (y + e) * scale, alpha=0.3, lw=0)
+        ax.set_xlabel(f"t [{t_unit}]")
+        ax.set_ylabel(ylabel)
+        ax.legend(fontsize=7)
+        fig.tight_layout()
+        fig.savefig(f"{prefix}_{what}.png", dpi=120)
+        plt.close(fig)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1], sys.argv[2:])
