@@ -17,6 +17,10 @@ option(SIFT_BUILD_TESTS "Build the test suite" ON)
 option(SIFT_BUILD_BENCH "Build the benchmark programs" ON)
 
 add_compile_options(-Wall -Wextra)
+# sqrt, log, ... never report through errno here (nothing reads it). With errno semantics GCC
+# must keep a scalar call path beside every sqrt, which stopped the contact law's `omp simd`
+# batch (dem/sift/dem/force/pair_loop.hpp) from vectorising at all: it ran scalar.
+add_compile_options(-fno-math-errno)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 if(SIFT_NATIVE)
   add_compile_options(-march=native)

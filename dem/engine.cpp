@@ -68,13 +68,22 @@ Engine::Engine(const DemParams& params, const Scene& scene)
   // Masses in units of the small-particle mass: density 6/pi, so m = (2a)^3.
   const double m_s = 1.0, m_l = std::pow(params.size_ratio, 3);
   const double mass[3] = {m_s, m_l, m_s};
-  auto pp = [&](double m_ij) { return Law::pair_params(m_ij, params); };
+  const double radius[3] = {species_radius(small, params.size_ratio),
+                            species_radius(large, params.size_ratio),
+                            species_radius(base, params.size_ratio)};
+  // Two flowing particles: reduced mass and radius; a flowing particle against a fixed base
+  // particle: its own mass, the pair's radius; against the wall: its own mass and radius.
+  auto pp = [&](int a, int b) {
+    const double r_eff = b == wall ? radius[a] : radius[a] * radius[b] / (radius[a] + radius[b]);
+    const double m_ij = b >= base ? mass[a] : mass[a] * mass[b] / (mass[a] + mass[b]);
+    return Law::pair_params(ContactPair{m_ij, r_eff}, params);
+  };
   for (int a = 0; a < 2; ++a) {
-    for (int b = a; b < 2; ++b) table_.set(a, b, pp(mass[a] * mass[b] / (mass[a] + mass[b])));
-    table_.set(a, base, pp(mass[a]));
-    table_.set(a, wall, pp(mass[a]));
+    for (int b = a; b < 2; ++b) table_.set(a, b, pp(a, b));
+    table_.set(a, base, pp(a, base));
+    table_.set(a, wall, pp(a, wall));
   }
-  table_.set(base, base, pp(m_s));  // never used: base-base pairs are never searched
+  table_.set(base, base, pp(small, base));  // never used: base-base pairs are never searched
 
   // Particles: flowing first (small, then large), then base, as the scene lists them.
   int n_flow = 0;

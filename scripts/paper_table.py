@@ -2,12 +2,15 @@
 """The seed paper's numbers beside sift's, one column per scene, several seeds per scene:
 B (eq. 15) and B_ls in the steady window, B_kin, B with the equal split, t_e, the time to 90%
 segregation, q by every route and the verdict. A scene's value is the mean over its seeds
-± the seed spread (standard error of the mean, s/sqrt(n)); [b] is the mean block error of one run
-(the uncertainty within a run). With one seed only the block error is given.
+± the standard error of that mean from the seeds' scatter (s/sqrt(n)); [b] is the mean block
+error of one run (the uncertainty within a run). With one seed only the block error is given.
+Runs must be SI cases (the paper's units); values a run lacks (no steady window, no comparison)
+read n/a.
 
 Usage: scripts/paper_table.py LABEL=RUN.h5[,RUN.h5...] ... [--equal LABEL=CG.h5[,CG.h5...]]
   RUN.h5: `sift run` files of one scene (seeds); CG.h5: `sift cg RUN.h5 --set cg.split="equal"`
-  files of the same runs (for B with the equal split). Markdown on stdout.
+  files of those runs (for B with the equal split), matched to their runs by the source_run
+  attribute `sift cg` writes. Markdown on stdout.
 (Debian python3-numpy, python3-h5py.)"""
 import sys
 
@@ -54,19 +57,27 @@ ROWS = [
 SCALE = {"q_eq9": 1e3, "q_wrel": 1e3, "q_com": 1e3, "q_pde_fit": 1e3, "D_pde_fit": 1e6}
 
 
+NONE = (np.nan, np.nan)
+
+
 def steady(f, name):
+    if "fit/steady" not in f:
+        return NONE
     s = f["fit/steady"].attrs
-    return float(s[name]), float(s.get(name + "_se", np.nan))
+    return float(s.get(name, np.nan)), float(s.get(name + "_se", np.nan))
 
 
 def run_values(path):
     """One run's values: name -> (value, block error)."""
     with h5py.File(path, "r") as f:
+        if f.attrs.get("units", "scaled") != "SI":
+            sys.exit(f"{path}: not an SI run (the table is in the paper's units)")
         v = {name: steady(f, name) for name in ("B", "B_ls", "B_kin", "u_mean")}
         fit, cmp = f["fit"].attrs, f["compare"].attrs if "compare" in f else {}
-        v["t_e"] = (float(fit["t_e"]), np.nan)
+        v["t_e"] = (float(fit.get("t_e", np.nan)), np.nan)
         for name in ("q_eq9", "q_wrel", "q_com", "q_pde_fit", "D_pde_fit"):
-            v[name] = (float(fit[name]) * SCALE[name], float(fit.get(name + "_se", np.nan)) * SCALE[name])
+            v[name] = (float(fit.get(name, np.nan)) * SCALE[name],
+                       float(fit.get(name + "_se", np.nan)) * SCALE[name])
         for name in ("t90_dem", "t90_pde", "mean_l1"):
             v[name] = (float(cmp[name]) if name in cmp else np.nan, np.nan)
         v["verdict"] = str(cmp.get("verdict", "none"))
@@ -102,14 +113,24 @@ def parse(args):
 
 def main(args):
     scenes, equal = parse(args)
+    if not scenes:
+        sys.exit(__doc__)
     runs = {label: [run_values(p) for p in paths] for label, paths in scenes.items()}
     for label, paths in equal.items():
-        eq = []
+        if label not in scenes:
+            sys.exit(f"--equal {label}: no scene of that label")
+        by_source = {}
         for p in paths:
             with h5py.File(p, "r") as f:
-                eq.append(steady(f, "B"))
-        for v, e in zip(runs.get(label, []), eq):
-            v["B_equal"] = e
+                src = f.attrs.get("source_run", "")
+                by_source[src.decode() if isinstance(src, bytes) else src] = steady(f, "B")
+        for run_path, v in zip(scenes[label], runs[label]):
+            match = [k for k in by_source if k and (k == run_path or k.endswith("/" + run_path.split("/")[-1]))]
+            if len(match) != 1:
+                sys.exit(f"--equal {label}: no (or no single) CG file made from {run_path}")
+            v["B_equal"] = by_source.pop(match[0])
+        if by_source:
+            sys.exit(f"--equal {label}: {', '.join(by_source)} belong to no run of the scene")
     labels = list(runs)
     print("| quantity | paper (d_l/d_s = 1.5) | " + " | ".join(labels) + " |")
     print("|---|---|" + "---|" * len(labels))

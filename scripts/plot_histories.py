@@ -1,6 +1,8 @@
 #!/usr/bin/python3
 """Histories of several runs on one set of axes, per transient window with block errors: the
-separation of the centres of mass z̄^l − z̄^s(t) and the mean downslope velocity u(t).
+separation of the centres of mass z̄^l − z̄^s(t) and the mean downslope velocity u(t). The band
+of the separation combines the two centres' block errors as if independent (they are correlated
+within a window, so it is an estimate). All runs must share their units.
 Usage: scripts/plot_histories.py OUT_PREFIX LABEL=RUN.h5 ...
   writes OUT_PREFIX_segregation.png and OUT_PREFIX_velocity.png
 (Debian python3-matplotlib, python3-h5py.)"""
@@ -25,7 +27,9 @@ def main(prefix, args):
                          np.asarray(fit["com_l"]) - np.asarray(fit["com_s"]),
                          np.hypot(np.asarray(fit["com_l_se"]), np.asarray(fit["com_s_se"])),
                          np.asarray(fit["u_mean"]), np.asarray(fit["u_mean_se"])))
-    si = all(r[1] for r in runs)
+    if len({r[1] for r in runs}) > 1:
+        sys.exit("runs in SI and in scaled units: plot them separately")
+    si = runs[0][1]
     t_unit, z_unit, u_unit = ("s", "mm", "m/s") if si else ("√(d_s/g)", "d_s", "√(g d_s)")
     z_scale = 1e3 if si else 1.0
     for what, ylabel, index in (("segregation", r"$\bar z^l - \bar z^s$" + f" [{z_unit}]", 3),
@@ -45,4 +49,6 @@ def main(prefix, args):
 
 
 if __name__ == "__main__":
+    if len(sys.argv) < 3:
+        sys.exit(__doc__)
     main(sys.argv[1], sys.argv[2:])

@@ -7,7 +7,7 @@ namespace sift::cli {
 
 namespace {
 
-int report(const coupling::CgRun& r, std::FILE* out) {
+int report(const coupling::CgResult& r, std::FILE* out) {
   fmt::print(out, "cg: {} of {} {} frames sampled into {} windows; wrote {}\n", r.used, r.frames,
              r.source, r.windows, r.output);
   return exit_ok;

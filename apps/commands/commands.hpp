@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "sift/coupling/workflows/coarse_grain_again.hpp"
+#include "sift/coupling/workflows/coarse_grain.hpp"
 #include "sift/coupling/workflows/run_case.hpp"
 #include "sift/coupling/workflows/run_crosscheck.hpp"
 #include "sift/coupling/workflows/run_sweep.hpp"

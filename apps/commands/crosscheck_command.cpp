@@ -6,7 +6,7 @@
 namespace sift::cli {
 
 int crosscheck_command(const coupling::CrosscheckOptions& o, std::FILE* out) {
-  const coupling::CrosscheckRun r = coupling::run_crosscheck(o);
+  const coupling::CrosscheckResult r = coupling::run_crosscheck(o);
   fmt::print(out, "{}", r.report);
   return r.agree ? exit_ok : exit_verdict;
 }

@@ -1,5 +1,6 @@
 #pragma once
-// sift's exit codes (README, DESIGN §7), chosen here and nowhere below the command line.
+// sift's exit codes (README, DESIGN §7), chosen by the commands (commands/); the workflows below
+// return results. (A sweep records each run's would-be `sift run` status in its outcome file.)
 namespace sift::cli {
 
 inline constexpr int exit_ok = 0;          // success; a verification that passed

@@ -7,8 +7,9 @@
 
 namespace sift::cli {
 
-int pde_command(const coupling::Case& c, const coupling::OutputOptions& o, std::FILE* f) {
-  const coupling::PdeRun r = coupling::solve_pde_case(c, o);
+int pde_command(const coupling::Case& c, const coupling::OutputOptions& o, std::FILE* out) {
+  std::FILE* f = out;
+  const coupling::PdeResult r = coupling::solve_pde_case(c, o);
   const auto& sol = r.solution;
   const auto t_user = [&](double t) { return c.units.to_user(t, coupling::Dim::time); };
   fmt::print(f, "pde: {} cells, {}, {}, {:.3f} s wall, {} rhs evaluations\n", c.pde.cells,

@@ -6,7 +6,7 @@
 namespace sift::cli {
 
 int run_command(const coupling::Case& c, const coupling::RunCaseOptions& o, std::FILE* out) {
-  const coupling::CaseRun run = coupling::run_case(c, o);
+  const coupling::CaseResult run = coupling::run_case(c, o);
   fmt::print(out, "{}", run.summary);
   return run.pass ? exit_ok : exit_verdict;
 }

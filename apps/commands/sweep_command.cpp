@@ -6,8 +6,8 @@
 namespace sift::cli {
 
 int sweep_command(const std::string& sweep_file, const coupling::SweepOptions& o, std::FILE* out) {
-  using Status = coupling::SweepRun::Status;
-  const coupling::SweepRun r = coupling::run_sweep(sweep_file, o);
+  using Status = coupling::SweepResult::Status;
+  const coupling::SweepResult r = coupling::run_sweep(sweep_file, o);
   switch (r.status) {
     case Status::planned:
       fmt::print(out, "{}", r.text);

@@ -24,7 +24,9 @@ double species_diameter(int s, double size_ratio) { return s == large ? size_rat
 
 PairCoeffs coeffs(int ti, int tj, double m_ij, const dem::DemParams& p) {
   // LAMMPS's hooke + linear_history is sift's linear law (docs/engines.md).
-  const auto pp = dem::LinearSpringDashpot::pair_params(m_ij, p);
+  const auto pp = dem::LinearSpringDashpot::from_collision(
+      m_ij, p.contact_time, p.restitution, p.friction, p.tangential_stiffness_ratio,
+      p.tangential_damping_ratio);
   // mass_velocity damping: LAMMPS's damping force is eta_n m_ij v_n, so eta_n = gamma_n / m_ij;
   // its tangential damping is x_t times the normal one, as sift's gamma_t = (gamma_t/gamma_n) gamma_n.
   return PairCoeffs{ti, tj, pp.kn, pp.gn / m_ij, pp.kt, p.tangential_damping_ratio, pp.mu};

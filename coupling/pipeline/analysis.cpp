@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <span>
+#include <utility>
 
 #include "sift/coupling/pipeline/pde_fit.hpp"
 #include "sift/coupling/pipeline/profile_measures.hpp"
@@ -154,13 +154,10 @@ Analysis analyse(const Case& c, const std::vector<cg::CgWindowResult>& windows, 
   }
   if (!(cmp.q > 0)) cmp.q = 0;
   cmp.D = a.q.pde_fit_converged ? a.q.D_pde : 0.0;
-  {
-    const std::string source = cmp.q_source;
-    const double t90_dem = cmp.t90_dem;
-    cmp = compare_seeded(c, cmp.q, cmp.D, cmp.h, cmp.t, dem, S_ref);
-    cmp.q_source = source;
-    cmp.t90_dem = t90_dem;
-  }
+  Comparison seeded = compare_seeded(c, cmp.q, cmp.D, cmp.h, cmp.t, dem, S_ref);
+  seeded.q_source = cmp.q_source;
+  seeded.t90_dem = cmp.t90_dem;
+  cmp = std::move(seeded);
   std::vector<double> w_rel;
   for (std::size_t k = e; k < n; ++k) w_rel.push_back(a.transient[k].value.w_rel);
   cmp.mean_w_rel = mean_of(w_rel);

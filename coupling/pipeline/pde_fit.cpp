@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <vector>
 
 #include "sift/coupling/pipeline/profile_measures.hpp"
 #include "sift/coupling/pipeline/seeded_pde.hpp"
@@ -21,7 +22,7 @@ constexpr std::size_t pde_fit_iterations = 40;
 constexpr double pde_fit_xtol = 1e-6, pde_fit_gtol = 1e-8, pde_fit_ftol = 1e-8;
 // The starting diffusivity: Peclet number q0 h / D.
 constexpr double pde_fit_start_peclet = 10.0;
-// The smallest finite-difference step of the Jacobian, relative to the log parameters.
+// The smallest finite-difference step of the Jacobian in ln q and ln D.
 constexpr double pde_fit_min_step = 1e-4;
 
 struct PdeFitData {
@@ -30,6 +31,7 @@ struct PdeFitData {
   const std::vector<double>* phi0;
   const std::vector<double>* times;
   const std::vector<double>* target;  // (nt x cells), rows after t_e
+  double step;                        // of the central differences, in ln q and ln D
 };
 
 int pde_residual(const gsl_vector* x, void* data, gsl_vector* f) {
@@ -42,6 +44,33 @@ int pde_residual(const gsl_vector* x, void* data, gsl_vector* f) {
     for (std::size_t i = 0; i < rows.size(); ++i) gsl_vector_set(f, i, rows[i] - (*d->target)[i]);
   } catch (const std::exception&) {
     return GSL_EBADFUNC;
+  }
+  return GSL_SUCCESS;
+}
+
+// The Jacobian by central differences with an absolute step in ln q and ln D. The residual comes
+// from an adaptive solver accurate to about its rtol; GSL's own differences step by
+// sqrt(machine epsilon) times |x| (here |ln q|), which moves the solution by less than that
+// accuracy: the Jacobian was noise, and the fit stopped far from the answer, marked converged.
+// A step of sqrt(rtol) balances truncation against that noise.
+int pde_jacobian(const gsl_vector* x, void* data, gsl_matrix* J) {
+  const auto* d = static_cast<const PdeFitData*>(data);
+  const std::size_t n = J->size1;
+  double xs[2] = {gsl_vector_get(x, 0), gsl_vector_get(x, 1)};
+  gsl_vector_view xv = gsl_vector_view_array(xs, 2);
+  std::vector<double> plus(n), minus(n);
+  for (std::size_t j = 0; j < 2; ++j) {
+    gsl_vector_view fp = gsl_vector_view_array(plus.data(), n);
+    gsl_vector_view fm = gsl_vector_view_array(minus.data(), n);
+    const double x_j = xs[j];
+    xs[j] = x_j + d->step;
+    int status = pde_residual(&xv.vector, data, &fp.vector);
+    xs[j] = x_j - d->step;
+    if (status == GSL_SUCCESS) status = pde_residual(&xv.vector, data, &fm.vector);
+    xs[j] = x_j;
+    if (status != GSL_SUCCESS) return status;
+    for (std::size_t i = 0; i < n; ++i)
+      gsl_matrix_set(J, i, j, (plus[i] - minus[i]) / (2.0 * d->step));
   }
   return GSL_SUCCESS;
 }
@@ -74,20 +103,15 @@ PdeFit fit_pde(const Case& c, double h, const std::vector<double>& phi0,
   PdeFit out;
   const std::size_t n = target.size(), p = 2;
   if (n <= p || !(q0 > 0)) return out;
-  PdeFitData data{&c, h, &phi0, &times, &target};
+  PdeFitData data{&c, h, &phi0, &times, &target,
+                  std::max(pde_fit_min_step, std::sqrt(c.pde.rtol))};
   gsl_multifit_nlinear_fdf fdf{};
   fdf.f = pde_residual;
-  fdf.df = nullptr;  // forward differences
+  fdf.df = pde_jacobian;
   fdf.n = n;
   fdf.p = p;
   fdf.params = &data;
   gsl_multifit_nlinear_parameters params = gsl_multifit_nlinear_default_parameters();
-  // The residual comes from an adaptive solver accurate to about its rtol: GSL's default
-  // difference step (sqrt(machine epsilon) of the parameter) moves the solution by less than
-  // that, and the Jacobian it gives is noise (the fit then stopped far from the answer, marked
-  // converged). A step of about sqrt(rtol), central differences, makes it the derivative.
-  params.h_df = std::max(pde_fit_min_step, std::sqrt(c.pde.rtol));
-  params.fdtype = GSL_MULTIFIT_NLINEAR_CTRDIFF;
   const GslErrorsAsStatus errors_as_status;
   const std::unique_ptr<gsl_multifit_nlinear_workspace, GslWorkspaceFree> w(
       gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &params, n, p));
@@ -120,6 +144,5 @@ PdeFit fit_pde(const Case& c, double h, const std::vector<double>& phi0,
   }
   return out;
 }
-
 
 }  // namespace sift::coupling

@@ -41,8 +41,8 @@ RunOutcome run_point(const Point& p, const std::string& out_dir, int rank, bool 
   std::FILE* log = std::fopen(log_path.c_str(), "a");
   const auto start = std::chrono::steady_clock::now();
   try {
-    const CaseRun run = run_case(p.resolved, ro);
-    if (log) fmt::print(log, "{}", run.summary);
+    const CaseResult run = run_case(p.resolved, ro);
+    fmt::print(log ? log : stdout, "{}", run.summary);
     o.exit_code = run.pass ? 0 : 1;
     o.status = RunStatus::done;
   } catch (const Interrupted& e) {

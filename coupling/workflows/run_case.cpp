@@ -57,9 +57,10 @@ class SignalGuard {
 struct LoopState {
   long next_frame = 0;
   OverlapRecord overlap;  // largest overlap per interval, for /dem and the summary
-  // The DEM's wall time: this process's since `started`, plus that of the segments before a
-  // resume (from the checkpoint; NaN for checkpoints that did not record it).
-  std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
+  // The DEM's wall time: this process's since `started` (set when the DEM starts), plus that of
+  // the segments before a resume (sift's engine: from the checkpoint; NaN for checkpoints that
+  // did not record it). A resumed LAMMPS run counts from the resume.
+  std::chrono::steady_clock::time_point started;
   double wall_before = 0.0;
   double wall() const {
     return wall_before +
@@ -246,7 +247,7 @@ DemRecord run_sift_dem(const Case& c, const RunCaseOptions& o, RunFile& out, cg:
 
 }  // namespace
 
-CaseRun run_case(const Case& c, const RunCaseOptions& o) {
+CaseResult run_case(const Case& c, const RunCaseOptions& o) {
   const std::string ckpt = checkpoint_path(o.output);
   // Every output path is checked before the DEM starts, not found wrong after it.
   check_output_file(o.output, "-o");
@@ -343,7 +344,7 @@ CaseRun run_case(const Case& c, const RunCaseOptions& o) {
   const std::string summary =
       summary_markdown(c, a, rec, o.output) + overlap_summary(c, loop.overlap, windows);
   write_report(report, summary, o.output, o.quiet, o.plots);
-  return CaseRun{summary,
+  return CaseResult{summary,
                  a.state == FlowState::steady && (a.one_species || (a.comparison && a.comparison->pass))};
 }
 

@@ -31,7 +31,7 @@ bool reusable(const std::string& path, const Case& c) {
 
 }  // namespace
 
-CrosscheckRun run_crosscheck(const CrosscheckOptions& o) {
+CrosscheckResult run_crosscheck(const CrosscheckOptions& o) {
   if (o.seeds < 1) throw ConfigError("--seeds", 0, "--seeds", std::to_string(o.seeds), "no runs", ">= 1");
   const std::string dir = o.output_dir.empty()
                               ? fs::path(o.case_path).stem().string() + "_crosscheck"
@@ -67,6 +67,9 @@ CrosscheckRun run_crosscheck(const CrosscheckOptions& o) {
     if (!reusable(p.path, p.c)) {
       if (!o.quiet) fmt::print(stderr, "crosscheck: {} (engine {}, seed {})\n", p.path, p.engine, p.c.dem.seed);
       const std::string log = p.path.substr(0, p.path.size() - 3) + ".log";
+      // Before the run, not after it: an unwritable log is found at once, and no earlier
+      // attempt's log stays beside a run that then fails.
+      write_text_file(log, "");
       RunCaseOptions ro;
       ro.output = p.path;
       ro.force = true;  // a .partial of an interrupted attempt is started over
@@ -94,7 +97,7 @@ CrosscheckRun run_crosscheck(const CrosscheckOptions& o) {
   std::vector<std::string> args = {dir};
   args.insert(args.end(), files.begin(), files.end());
   if (o.plots) run_plot_script("plot_crosscheck.py", args, o.quiet);
-  return CrosscheckRun{md, verdict.agree};
+  return CrosscheckResult{md, verdict.agree};
 }
 
 }  // namespace sift::coupling

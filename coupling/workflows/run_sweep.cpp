@@ -48,10 +48,10 @@ void check_existing(const Plan& plan, const std::string& dir) {
 }
 
 // `--dry-run`: the runs, what each costs, and what the whole study costs on R ranks.
-SweepRun planned(const Plan& plan, const std::string& dir) {
+SweepResult planned(const Plan& plan, const std::string& dir) {
   double total = 0, longest = 0;
-  SweepRun r;
-  r.status = SweepRun::Status::planned;
+  SweepResult r;
+  r.status = SweepResult::Status::planned;
   r.runs = plan.points.size();
   std::string& out = r.text;
   out += fmt::format("# sweep {}: {} runs of {}, {} thread(s) each, into {}/\n", plan.sweep_file,
@@ -76,7 +76,7 @@ SweepRun planned(const Plan& plan, const std::string& dir) {
 
 }  // namespace
 
-SweepRun run_sweep(const std::string& sweep_file, const SweepOptions& o) {
+SweepResult run_sweep(const std::string& sweep_file, const SweepOptions& o) {
   const std::string dir = o.output_dir.empty() ? default_dir(sweep_file) : o.output_dir;
   if (o.dry_run) return planned(read_plan(sweep_file, o.threads), dir);
   // The output folder and the summary's paths, checked before any run starts.
@@ -107,8 +107,8 @@ SweepRun run_sweep(const std::string& sweep_file, const SweepOptions& o) {
     }
     if (!mpi.broadcast(root ? ok : 1) || !ok) {
       if (root && error) throw *error;
-      SweepRun r;
-      r.status = SweepRun::Status::refused;
+      SweepResult r;
+      r.status = SweepResult::Status::refused;
       return r;
     }
 
@@ -130,14 +130,14 @@ SweepRun run_sweep(const std::string& sweep_file, const SweepOptions& o) {
           if (r.status == RunStatus::interrupted) interrupted = true;
         });
     progress.finish();
-    SweepRun r;
+    SweepResult r;
     r.runs = plan.points.size();
     if (!root) {
-      r.status = SweepRun::Status::helper_rank;
+      r.status = SweepResult::Status::helper_rank;
       return r;
     }
     if (interrupted) {
-      r.status = SweepRun::Status::interrupted;
+      r.status = SweepResult::Status::interrupted;
       r.complete = static_cast<std::size_t>(
           std::count_if(plan.points.begin(), plan.points.end(),
                         [&](const Point& p) { return fs::exists(run_file_of(dir, p)); }));
@@ -151,8 +151,8 @@ SweepRun run_sweep(const std::string& sweep_file, const SweepOptions& o) {
   const std::string table = summary_table(plan, *summary);
   write_text_file((fs::path(dir) / "summary.md").string(), table);
   run_plot_script("plot_sweep.py", {h5_path, (fs::path(dir) / "plots").string()}, o.quiet);
-  SweepRun r;
-  r.status = SweepRun::Status::summarised;
+  SweepResult r;
+  r.status = SweepResult::Status::summarised;
   r.text = table;
   r.summary_h5 = h5_path;
   r.runs = plan.points.size();

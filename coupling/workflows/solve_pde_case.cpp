@@ -9,13 +9,13 @@
 
 namespace sift::coupling {
 
-PdeRun solve_pde_case(const Case& c, const OutputOptions& o) {
+PdeResult solve_pde_case(const Case& c, const OutputOptions& o) {
   RunFile out(o.output, o.force);
   out.write_header(c);
 
   Progress progress(Progress::detect_style(o.quiet));
   progress.begin("pde", 0.0, c.units.to_user(c.pde.t_end, Dim::time));
-  PdeRun r;
+  PdeResult r;
   try {
     r.solution =
         continuum::solve(c.pde, [&](double t) { progress.update(c.units.to_user(t, Dim::time)); });

@@ -166,19 +166,25 @@ std::vector<double> pde_history(const Case& c, double q, double D, double h,
 TEST_CASE("PDE fit: recovers the q and D of a history the PDE made, from a start 2x off",
           "[pipeline]") {
   const Case c = pde_case();
-  const double q = 0.05, D = 0.02, h = 10.0;  // Peclet number q h / D = 25
-  std::vector<double> times;
-  for (int k = 1; k <= 10; ++k) times.push_back(20.0 * k);  // to t = h / q
-  const std::vector<double> target = pde_history(c, q, D, h, times);
+  const double h = 10.0;
   const std::vector<double> phi0(compare_cells, 0.25);
-  const PdeFit fit = fit_pde(c, h, phi0, times, target, 0.5 * q);
-  CHECK(fit.converged);
-  CHECK(fit.q == Approx(q).epsilon(1e-4));
-  CHECK(fit.D == Approx(D).epsilon(1e-3));
-  // A history without noise has (almost) no scatter to turn into an error.
-  CHECK(fit.q_se < 1e-3 * q);
+  // Peclet number q h / D = 25 both times; q = 1 puts ln q at 0, where a difference step
+  // proportional to |ln q| would vanish.
+  for (const double q : {0.05, 1.0}) {
+    const double D = q * h / 25.0;
+    INFO("q = " << q);
+    std::vector<double> times;
+    for (int k = 1; k <= 10; ++k) times.push_back(0.1 * k * h / q);  // to t = h / q
+    const std::vector<double> target = pde_history(c, q, D, h, times);
+    const PdeFit fit = fit_pde(c, h, phi0, times, target, 0.5 * q);
+    CHECK(fit.converged);
+    CHECK(fit.q == Approx(q).epsilon(1e-4));
+    CHECK(fit.D == Approx(D).epsilon(1e-3));
+    // A history without noise has (almost) no scatter to turn into an error.
+    CHECK(fit.q_se < 1e-3 * q);
+  }
   // Too little data: nothing fitted.
-  CHECK(std::isnan(fit_pde(c, h, phi0, {20.0}, {0.25}, q).q));
+  CHECK(std::isnan(fit_pde(c, h, phi0, {20.0}, {0.25}, 0.05).q));
 }
 
 TEST_CASE("seeded comparison: the PDE's own history agrees with it; a history that stays mixed "

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "sift/coupling/lammps/lammps_deck.hpp"
-#include "sift/dem/contact/linear_spring_dashpot.hpp"
+#include "sift/dem/dem_params.hpp"
 #include "sift/species.hpp"
 #include "sift/dem/rng.hpp"
 #include "sift/dem/scene/chute_scene.hpp"

@@ -4,7 +4,7 @@
 // engine (DESIGN §2; the mapping is written out in docs/engines.md):
 //   pair_style granular, per type pair: hooke k_n eta_n  tangential linear_history k_t x_t mu
 //   damping mass_velocity, with k_n = m_ij (pi^2 + ln^2 r_c)/t_c^2 from the pair's reduced mass
-//   m_ij (dem::LinearSpringDashpot::pair_params), eta_n = gamma_n / m_ij = -2 ln r_c / t_c (mass_velocity
+//   m_ij (dem::LinearSpringDashpot::from_collision), eta_n = gamma_n / m_ij = -2 ln r_c / t_c (mass_velocity
 //   damping multiplies it by m_ij again), k_t = (k_t/k_n) k_n, x_t = gamma_t/gamma_n;
 //   the base particles (type 3) frozen by `fix freeze`, so LAMMPS uses m_ij = m_i against them as
 //   sift does; the floor wall z = 0 as one `fix wall/gran` per flowing type (its k_n follows the

@@ -11,7 +11,9 @@ struct DemRecord {
   std::string engine_version;   // sift's version and commit, or LAMMPS's version line
   int n_flow = 0, n_base = 0;
   long long steps = 0;          // time steps done
-  long long first_step = 0;     // where this process started (> 0 for a resumed run)
+  long long first_step = 0;     // the first step counted in the rate: 0 when the wall time of
+                                // every segment is known (sift's engine), else where this
+                                // process resumed (LAMMPS)
   double dt = 0.0;              // scaled time
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  // scaled units
   int workers = 1;              // OpenMP threads (sift) or MPI ranks (LAMMPS)

@@ -16,11 +16,11 @@ struct RunCaseOptions : OutputOptions {
   int ranks = 0;           // MPI ranks of LAMMPS (dem.engine = "lammps"); 0 = 1
 };
 
-struct CaseRun {
+struct CaseResult {
   std::string summary;  // Markdown, as in the report folder's summary.md
   bool pass = false;    // a steady flow whose seeded PDE passes [verify] (or a one-species run)
 };
 
-CaseRun run_case(const Case& c, const RunCaseOptions& o);
+CaseResult run_case(const Case& c, const RunCaseOptions& o);
 
 }  // namespace sift::coupling

@@ -19,11 +19,11 @@ struct CrosscheckOptions {
   bool plots = true;
 };
 
-struct CrosscheckRun {
+struct CrosscheckResult {
   std::string report;  // Markdown, as in DIR/summary.md
   bool agree = false;  // every compared statistic within the combined uncertainty
 };
 
-CrosscheckRun run_crosscheck(const CrosscheckOptions& o);
+CrosscheckResult run_crosscheck(const CrosscheckOptions& o);
 
 }  // namespace sift::coupling

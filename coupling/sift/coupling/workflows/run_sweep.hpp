@@ -15,7 +15,7 @@ struct SweepOptions {
   bool dry_run = false;    // validate, list the runs with their estimated cost, start nothing
 };
 
-struct SweepRun {
+struct SweepResult {
   enum class Status {
     planned,      // dry run: `text` lists the runs and their estimated cost
     summarised,   // rank 0 after all runs: `text` is the summary table
@@ -29,6 +29,6 @@ struct SweepRun {
   std::size_t runs = 0, complete = 0, failed = 0, verdict_failed = 0;
 };
 
-SweepRun run_sweep(const std::string& sweep_file, const SweepOptions& o);
+SweepResult run_sweep(const std::string& sweep_file, const SweepOptions& o);
 
 }  // namespace sift::coupling

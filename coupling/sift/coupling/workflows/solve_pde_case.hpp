@@ -11,13 +11,13 @@
 
 namespace sift::coupling {
 
-struct PdeRun {
+struct PdeResult {
   std::string output;                             // the run file written
   continuum::PdeSolution solution;                // in scaled units
   std::optional<continuum::ExactSolution> exact;  // none: no exact solution for the case
   std::optional<continuum::PdeErrors> errors;     // against exact, per output time
 };
 
-PdeRun solve_pde_case(const Case& c, const OutputOptions& o);
+PdeResult solve_pde_case(const Case& c, const OutputOptions& o);
 
 }  // namespace sift::coupling

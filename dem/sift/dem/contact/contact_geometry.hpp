@@ -5,12 +5,20 @@
 //
 // A law is a struct with
 //   struct Params { ... };                        its parameters for one species pair
-//   static Params pair_params(double m_ij, const DemParams&);   derived with the pair's reduced mass
+//   static Params pair_params(const ContactPair&, const DemParams&);  one species pair's parameters
 //   static ContactForce evaluate(const Params&, const ContactGeometry&, TangentialSpring&, double dt);
 //   static double elastic_energy(const Params&, double delta, const TangentialSpring&);
 // evaluate runs inside an `omp simd` batch: inline, no throwing, logging or allocation.
 
 namespace sift::dem {
+
+// What a law may use to derive a species pair's parameters: the pair's reduced mass and effective
+// radius (each species has one radius, so both are per pair). Against a fixed base particle or
+// the floor wall, m_ij = m_i; against the wall, r_eff = a_i.
+struct ContactPair {
+  double m_ij;   // m_i m_j / (m_i + m_j)
+  double r_eff;  // a_i a_j / (a_i + a_j)
+};
 
 // Geometry (DESIGN §2) of a contact between i and j (j may be the floor wall):
 struct ContactGeometry {

@@ -54,7 +54,7 @@ struct LinearSpringDashpot {
   };
 
   // The parameters of a pair with reduced mass m_ij that collides in t_c with restitution r_c.
-  static Params collision_params(double m_ij, double t_c, double r_c, double mu, double kt_ratio,
+  static Params from_collision(double m_ij, double t_c, double r_c, double mu, double kt_ratio,
                                  double gt_ratio) {
     if (!(t_c > 0.0)) throw std::invalid_argument("contact_time must be > 0, got " + std::to_string(t_c));
     if (!(r_c > 0.0 && r_c <= 1.0))
@@ -70,8 +70,9 @@ struct LinearSpringDashpot {
     p.inv_kt = p.kt > 0.0 ? 1.0 / p.kt : 0.0;
     return p;
   }
-  static Params pair_params(double m_ij, const DemParams& d) {
-    return collision_params(m_ij, d.contact_time, d.restitution, d.friction,
+  // The linear law needs no radius: t_c and r_c fix k_n and gamma_n with the reduced mass.
+  static Params pair_params(const ContactPair& pair, const DemParams& d) {
+    return from_collision(pair.m_ij, d.contact_time, d.restitution, d.friction,
                             d.tangential_stiffness_ratio, d.tangential_damping_ratio);
   }
 

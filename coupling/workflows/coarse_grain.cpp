@@ -1,4 +1,4 @@
-#include "sift/coupling/workflows/coarse_grain_again.hpp"
+#include "sift/coupling/workflows/coarse_grain.hpp"
 
 #include <fmt/core.h>
 
@@ -86,7 +86,7 @@ void check_stored_frame(const cg::Frame& f, const std::string& run_file, const s
 
 }  // namespace
 
-CgRun coarse_grain_stored(const std::string& run_file, const std::vector<std::string>& sets,
+CgResult coarse_grain_stored(const std::string& run_file, const std::vector<std::string>& sets,
                           const OutputOptions& o) {
   for (const auto& s : sets)
     if (s.rfind("cg.", 0) != 0)
@@ -137,10 +137,10 @@ CgRun coarse_grain_stored(const std::string& run_file, const std::vector<std::st
   out.root().set_attr("source_run", run_file);
   write_cg_and_fit(out, c, acc);
   out.commit();
-  return CgRun{out.path(), "stored", static_cast<long>(names.size()), used, acc.results().size()};
+  return CgResult{out.path(), "stored", static_cast<long>(names.size()), used, acc.results().size()};
 }
 
-CgRun coarse_grain_foreign(const ForeignRun& run, const OutputOptions& o) {
+CgResult coarse_grain_foreign(const ForeignRun& run, const OutputOptions& o) {
   using namespace interop;
   OutputLock lock = claim_output(o.output, o.force);  // before the work, not after it
   const Format format = parse_format(run.format);
@@ -190,7 +190,7 @@ CgRun coarse_grain_foreign(const ForeignRun& run, const OutputOptions& o) {
   out.root().set_attr("source_run", files);
   write_cg_and_fit(out, c, acc);
   out.commit();
-  return CgRun{out.path(), format_name(format), frames, used, acc.results().size()};
+  return CgResult{out.path(), format_name(format), frames, used, acc.results().size()};
 }
 
 }  // namespace sift::coupling

@@ -10,7 +10,7 @@
 #include "cg/cg_test_frames.hpp"
 #include "coupling/interop_test_files.hpp"
 #include "sift/coupling/case/case_reader.hpp"
-#include "sift/coupling/workflows/coarse_grain_again.hpp"
+#include "sift/coupling/workflows/coarse_grain.hpp"
 #include "sift/coupling/io/frames_writer.hpp"
 #include "sift/coupling/io/run_file.hpp"
 #include "sift/h5/h5.hpp"
@@ -52,9 +52,9 @@ TEST_CASE("interop: sift cg --from mercurydpm gives the /cg of sift cg on the sa
   o.quiet = true;
   o.force = true;
   o.output = (dir / "a.h5").string();
-  const CgRun a = coarse_grain_stored(run, {}, o);
+  const CgResult a = coarse_grain_stored(run, {}, o);
   o.output = (dir / "b.h5").string();
-  const CgRun b = coarse_grain_foreign(ForeignRun{"mercurydpm", {stem}, {}, config, {}}, o);
+  const CgResult b = coarse_grain_foreign(ForeignRun{"mercurydpm", {stem}, {}, config, {}}, o);
   CHECK(a.frames == 11);
   CHECK(b.frames == 11);
   CHECK(a.used == b.used);

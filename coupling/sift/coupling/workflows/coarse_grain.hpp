@@ -20,7 +20,7 @@ struct ForeignRun {
   std::vector<std::string> sets;      // --set interop.* / cg.* / dem.* overrides
 };
 
-struct CgRun {
+struct CgResult {
   std::string output;    // the run file written
   std::string source;    // "stored" or the foreign format's name
   long frames = 0;       // frames read
@@ -28,8 +28,8 @@ struct CgRun {
   std::size_t windows = 0;
 };
 
-CgRun coarse_grain_stored(const std::string& run_file, const std::vector<std::string>& sets,
+CgResult coarse_grain_stored(const std::string& run_file, const std::vector<std::string>& sets,
                           const OutputOptions& o);
-CgRun coarse_grain_foreign(const ForeignRun& run, const OutputOptions& o);
+CgResult coarse_grain_foreign(const ForeignRun& run, const OutputOptions& o);
 
 }  // namespace sift::coupling
