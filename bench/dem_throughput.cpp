@@ -2,13 +2,19 @@
 // OpenMP threads, on the paper scene (6481 flowing particles on an 83.3 x 5 base) and on a 4x
 // longer copy of it (linear scaling), with contact recording off and on.
 //
-//   dem_throughput [--quick]
+//   dem_throughput [--quick] [--from RUN.ckpt.h5]
+//
+// --from adds the real workload: the state of a `sift run` checkpoint (a flow as it is at that
+// point of the run, with its own case's parameters, springs and reference flow), so that bench
+// and run can be compared on the same scene.
 //
 // Prints `dem_throughput scene=... threads=... particles=... steps=... median_s=...
 // particle_steps_per_s=...` per measurement and writes the table into docs/performance.md.
 #include "bench_cli.hpp"
 #include "paper_chute.hpp"
 #include "performance_doc.hpp"
+#include "sift/coupling/case/case_reader.hpp"
+#include "sift/coupling/io/checkpoint.hpp"
 #include "sift/dem/engine.hpp"
 
 #include <fmt/core.h>
@@ -33,6 +39,18 @@ struct Row {
   std::vector<double> times;
   double median_s = 0, rate = 0;
 };
+
+// A row from a checkpoint's state: the case's parameters, the flow exactly as stored.
+Row checkpoint_row(const std::string& name, const DemParams& params, const State& state,
+                   int threads, long long steps) {
+  DemParams p = params;
+  p.threads = threads;
+  Row row{name, threads, false, steps, std::make_unique<Engine>(p), {}};
+  row.engine->restore_state(state);
+  row.engine->set_record_contacts(false);
+  row.engine->advance(steps / 4);
+  return row;
+}
 
 Row make_row(const std::string& name, const DemParams& params, const Scene& scene, int threads,
              bool record, long long steps) {
@@ -71,8 +89,24 @@ void measure(std::vector<Row>& rows, int runs) {
 
 }  // namespace
 
+// Removes `--from PATH` from argv and returns PATH ("" without it).
+std::string take_from_option(int& argc, char** argv) {
+  std::string path;
+  int out = 1;
+  for (int k = 1; k < argc; ++k) {
+    if (std::string(argv[k]) == "--from" && k + 1 < argc) {
+      path = argv[++k];
+      continue;
+    }
+    argv[out++] = argv[k];
+  }
+  argc = out;
+  return path;
+}
+
 int main(int argc, char** argv) {
   sift::bench::take_write_docs_flag(argc, argv);
+  const std::string from = take_from_option(argc, argv);
   const bool quick = sift::bench::quick_flag(argc, argv, "dem_throughput");
   const long long steps = quick ? 400 : 2000;
   const int runs = quick ? 3 : 7;
@@ -96,6 +130,17 @@ int main(int argc, char** argv) {
     rows.push_back(make_row("paper_x4", paper, four, threads, false, steps / 4));
     rows.push_back(make_row("paper_soft", soft, one, threads, false, steps));
   }
+  std::string from_note;
+  if (!from.empty()) {
+    std::string case_toml;
+    const State state = sift::coupling::read_checkpoint(from, &case_toml);
+    const sift::coupling::Case c = sift::coupling::read_case_text(case_toml, from);
+    const double t = static_cast<double>(state.step) * c.dem.time_step;
+    from_note = fmt::format(" run_flow is the state of `{}` at t = {:.4g} (its case's parameters, "
+                            "dt = {:.4g}, skin {}).", from, c.units.to_user(t, sift::coupling::Dim::time),
+                            c.dem.time_step, c.dem.skin);
+    for (int threads : {1, 2}) rows.push_back(checkpoint_row("run_flow", c.dem, state, threads, steps));
+  }
   measure(rows, runs);
 
   std::string md =
@@ -105,7 +150,8 @@ int main(int argc, char** argv) {
       " after release, so flowing; particle-steps per second counting base particles, median of " +
       std::to_string(runs) + " runs, interleaved" + (quick ? " (--quick)" : "") +
       ". paper_x4 is the same packing copied 4x along x; paper_soft the same packing with "
-      "t_c = 4e-4 s (0.0511) and dt = t_c/50 (cases/paper-r1.5-soft.toml). Shared 2-core "
+      "t_c = 4e-4 s (0.0511) and dt = t_c/50 (cases/paper-r1.5-soft.toml)." + from_note +
+      " Shared 2-core "
       "machine, 1-minute load "
       "average at the end " + sift::bench::load_average() +
       ". Reference: LIGGGHTS 1.20e7 (1 core), 2.56e7 (2 cores) on the paper scene.\n\n"
