@@ -24,6 +24,9 @@ constexpr double rise_fraction = 0.5;
 
 }  // namespace
 
+// Linear interpolation written out rather than GSL's: the flow's [z_b, z_s] may reach past the
+// profile grid's outer nodes, where this extrapolates (and clamps phi to [0, 1]) and gsl_interp
+// refuses the point.
 std::vector<double> normalised_profile(const cg::CgFields& f, const fit::FlowDepth& d, int cells) {
   std::vector<double> out(cells, nan);
   const auto& z = f.z;

@@ -1,11 +1,25 @@
 #include "sift/coupling/pipeline/seeded_pde.hpp"
 
+#include <gsl/gsl_interp.h>
+
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "sift/coupling/pipeline/profile_measures.hpp"
 
 namespace sift::coupling {
+
+namespace {
+
+struct GslInterpFree {
+  void operator()(gsl_interp* p) const { gsl_interp_free(p); }
+};
+struct GslAccelFree {
+  void operator()(gsl_interp_accel* p) const { gsl_interp_accel_free(p); }
+};
+
+}  // namespace
 
 continuum::PdeParams seeded_pde(const Case& c, double q, double D, double h,
                                 const std::vector<double>& phi0, const std::vector<double>& times) {
@@ -40,15 +54,22 @@ continuum::PdeParams seeded_pde(const Case& c, double q, double D, double h,
 
 std::vector<double> pde_rows(const continuum::PdeSolution& s, int cells) {
   std::vector<double> out;
+  const int nz = s.nz();
+  if (nz < 2) {  // one cell: a constant (GSL's linear interpolation needs two points)
+    for (int k = 1; k < s.nt(); ++k) out.insert(out.end(), cells, s.row(k)[0]);
+    return out;
+  }
+  // Solution cells at their centres, in cell units; outside the outer centres the value is held.
+  std::vector<double> centre(nz);
+  for (int j = 0; j < nz; ++j) centre[j] = j;
+  const std::unique_ptr<gsl_interp, GslInterpFree> interp(gsl_interp_alloc(gsl_interp_linear, nz));
+  const std::unique_ptr<gsl_interp_accel, GslAccelFree> accel(gsl_interp_accel_alloc());
   for (int k = 1; k < s.nt(); ++k) {
     const auto row = s.row(k);
-    const int nz = s.nz();
+    gsl_interp_init(interp.get(), centre.data(), row.data(), nz);
     for (int i = 0; i < cells; ++i) {
-      const double x = (i + 0.5) / cells * nz - 0.5;
-      const int a = std::clamp(static_cast<int>(std::floor(x)), 0, nz - 1);
-      const int b = std::min(a + 1, nz - 1);
-      const double w = std::clamp(x - a, 0.0, 1.0);
-      out.push_back((1 - w) * row[a] + w * row[b]);
+      const double x = std::clamp((i + 0.5) / cells * nz - 0.5, 0.0, nz - 1.0);
+      out.push_back(gsl_interp_eval(interp.get(), centre.data(), row.data(), x, accel.get()));
     }
   }
   return out;

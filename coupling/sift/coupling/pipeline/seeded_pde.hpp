@@ -14,7 +14,8 @@ continuum::PdeParams seeded_pde(const Case& c, double q, double D, double h,
                                 const std::vector<double>& phi0, const std::vector<double>& times);
 
 // Solution rows 1.. (row 0 is the initial state) resampled on `cells` centres of [0, 1]
-// (linear interpolation, constant beyond the outer cell centres), one row after another.
+// (GSL's linear interpolation between cell centres, constant beyond the outer ones), one row
+// after another.
 std::vector<double> pde_rows(const continuum::PdeSolution& s, int cells);
 
 }  // namespace sift::coupling
