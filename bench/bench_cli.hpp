@@ -12,17 +12,34 @@
 namespace sift::bench {
 
 // true for `NAME --quick`, false for `NAME`; anything else prints the usage and exits with 2.
-inline bool quick_flag(int argc, char** argv, const char* name) {
+// `more` lists a benchmark's other options for the usage line.
+inline bool quick_flag(int argc, char** argv, const char* name, const char* more = "") {
   bool quick = false;
   for (int k = 1; k < argc; ++k) {
     if (std::strcmp(argv[k], "--quick") == 0) {
       quick = true;
     } else {
-      fmt::print(stderr, "usage: {} [--quick] [--write-docs]\n", name);
+      fmt::print(stderr, "usage: {} [--quick] [--write-docs]{}\n", name, more);
       std::exit(2);
     }
   }
   return quick;
+}
+
+// Removes `NAME VALUE` from argv, so that quick_flag never sees it, and returns VALUE ("" when
+// the option is not given).
+inline std::string take_value_option(int& argc, char** argv, const char* name) {
+  std::string value;
+  int out = 1;
+  for (int k = 1; k < argc; ++k) {
+    if (std::strcmp(argv[k], name) == 0 && k + 1 < argc) {
+      value = argv[++k];
+      continue;
+    }
+    argv[out++] = argv[k];
+  }
+  argc = out;
+  return value;
 }
 
 // The 1-minute load average.

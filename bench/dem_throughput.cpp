@@ -89,25 +89,10 @@ void measure(std::vector<Row>& rows, int runs) {
 
 }  // namespace
 
-// Removes `--from PATH` from argv and returns PATH ("" without it).
-std::string take_from_option(int& argc, char** argv) {
-  std::string path;
-  int out = 1;
-  for (int k = 1; k < argc; ++k) {
-    if (std::string(argv[k]) == "--from" && k + 1 < argc) {
-      path = argv[++k];
-      continue;
-    }
-    argv[out++] = argv[k];
-  }
-  argc = out;
-  return path;
-}
-
 int main(int argc, char** argv) {
   sift::bench::take_write_docs_flag(argc, argv);
-  const std::string from = take_from_option(argc, argv);
-  const bool quick = sift::bench::quick_flag(argc, argv, "dem_throughput");
+  const std::string from = sift::bench::take_value_option(argc, argv, "--from");
+  const bool quick = sift::bench::quick_flag(argc, argv, "dem_throughput", " [--from RUN.ckpt.h5]");
   const long long steps = quick ? 400 : 2000;
   const int runs = quick ? 3 : 7;
 
