@@ -142,8 +142,7 @@ Engine::Engine(const DemParams& params, const Scene& scene)
   wxi_z_.assign(n_flow, 0.0);
   energy_check_steps_ = std::max<long long>(
       1, std::llround(energy_check_contact_times * params.contact_time / dt_));
-  // A collision's overlap grows for t_c/2; growth for longer than t_c is a blow-up.
-  watch_.growth_limit = std::max<long long>(2, std::llround(params.contact_time / dt_));
+  watch_.growth_limit = OverlapWatch::growth_limit_steps(params.contact_time, dt_);
   rebuild();
   compute_forces<true>();
 }
@@ -315,9 +314,9 @@ void Engine::compute_forces() {
 void Engine::throw_overlap(OverlapWatch::Verdict why) const {
   const std::string cause =
       why == OverlapWatch::Verdict::keeps_growing
-          ? fmt::format("it grew at each of the last {} steps, longer than a contact lasts "
-                        "(t_c/dt = {}): a blow-up, not a soft contact (is dem.time_step too "
-                        "large for dem.contact_time?)",
+          ? fmt::format("it grew at each of the last {} steps, longer than any contact keeps "
+                        "closing (max(t_c, 2 sqrt(d_s/g))/dt = {} steps): a blow-up, not a soft "
+                        "contact (is dem.time_step too large for dem.contact_time?)",
                         watch_.growth, watch_.growth_limit)
           : fmt::format("above {:.0f}% of the smaller diameter, where no contact law holds: a "
                         "blow-up, not a soft contact (is dem.time_step too large for "

@@ -18,7 +18,7 @@ using Eigen::Vector3d;
 TEST_CASE("overlap watch: a collision's rise and fall passes, growth past a contact time and "
           "overlaps past the limit do not", "[dem][failure]") {
   OverlapWatch w;
-  w.growth_limit = 50;  // t_c/dt
+  w.growth_limit = 50;  // a short limit, to see the rules
   // A collision: overlap 0.3 sin(pi t / t_c) over 50 steps, rising for 25 of them.
   for (int k = 0; k <= 50; ++k)
     REQUIRE(w.observe(0.3 * std::sin(M_PI * k / 50.0)) == OverlapWatch::Verdict::ok);
@@ -38,6 +38,28 @@ TEST_CASE("overlap watch: a collision's rise and fall passes, growth past a cont
   CHECK(w.observe(0.51) == OverlapWatch::Verdict::above_limit);
   w.clear();
   CHECK(w.observe(std::numeric_limits<double>::quiet_NaN()) == OverlapWatch::Verdict::above_limit);
+}
+
+TEST_CASE("overlap watch: an enduring contact loaded for several contact times is not a blow-up; "
+          "growth past 2 sqrt(d_s/g) is", "[dem][failure]") {
+  // The paper's soft scene: t_c = 4e-4 s = 0.0511 sqrt(d_s/g) at d_s = 0.6 mm, dt = t_c/50.
+  const double tc = 4e-4 / std::sqrt(0.6e-3 / 9.81), dt = tc / 50;
+  OverlapWatch w;
+  w.growth_limit = OverlapWatch::growth_limit_steps(tc, dt);
+  CHECK(w.growth_limit == std::llround(2.0 / dt));  // 2 sqrt(d_s/g), not t_c, decides here
+  // What the d_l/d_s = 2 scene's flow did: 225 steps (4.5 t_c) of growth from 20% to 26%.
+  for (int k = 0; k < 225; ++k)
+    REQUIRE(w.observe(0.2 + 0.06 * (k + 1) / 225.0) == OverlapWatch::Verdict::ok);
+  // An overlap that closes for 2 sqrt(d_s/g), 39 contact times, does not rebound: stop.
+  w.clear();
+  OverlapWatch::Verdict v = OverlapWatch::Verdict::ok;
+  long long k = 0;
+  for (; k < 10 * w.growth_limit && v == OverlapWatch::Verdict::ok; ++k)
+    v = w.observe(0.21 + 0.2 * k / (10.0 * w.growth_limit));
+  CHECK(v == OverlapWatch::Verdict::keeps_growing);
+  CHECK(k == w.growth_limit + 1);
+  // A stiff contact law (t_c = 2 sqrt(d_s/g) or more): the contact time is the limit.
+  CHECK(OverlapWatch::growth_limit_steps(4.0, 0.08) == 50);
 }
 
 TEST_CASE("a soft head-on collision overlapping 15% of d completes with the closed-form peak "
