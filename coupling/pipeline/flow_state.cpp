@@ -13,6 +13,7 @@ std::string flow_state_name(FlowState s) {
     case FlowState::steady: return "steady";
     case FlowState::accelerating: return "accelerating";
     case FlowState::arrested: return "arrested";
+    case FlowState::too_short: return "too short to judge";
   }
   return "?";
 }
@@ -32,6 +33,7 @@ FlowStateResult classify_flow(const std::vector<double>& u) {
   const double u_last = mean(std::span(u).last(q4));
   const double u_before = mean(std::span(u).subspan(n - 2 * q4, q4));
   if (!(u_last > R::arrested_speed)) {
+    r.state = FlowState::arrested;
     r.reason = fmt::format("mean velocity {:.3g} sqrt(g d_s) at the end: the flow stopped", u_last);
     return r;
   }

@@ -40,7 +40,7 @@ TEST_CASE("flow state: steady with t_e at 90% of the final speed, accelerating, 
   CHECK(arrested.state == FlowState::arrested);
 
   // Too few windows to judge, and a flow that equilibrates in the last two windows.
-  CHECK(classify_flow({1, 1, 1}).state == FlowState::arrested);
+  CHECK(classify_flow({1, 1, 1}).state == FlowState::too_short);
   // Five windows: the last against the one before is flat, but t_e is window 3 of 5.
   const FlowStateResult late = classify_flow({0.1, 0.1, 0.1, 1.0, 1.0});
   CHECK(late.state == FlowState::accelerating);

@@ -7,7 +7,8 @@
 
 namespace sift::coupling {
 
-enum class FlowState { steady, accelerating, arrested };
+// too_short: fewer transient windows than a judgement needs (a run cut short, not a stopped flow).
+enum class FlowState { steady, accelerating, arrested, too_short };
 std::string flow_state_name(FlowState s);
 
 // The thresholds, named (DESIGN §4; not case keys: they decide whether a verdict is possible at
@@ -22,7 +23,7 @@ struct FlowStateRule {
 };
 
 struct FlowStateResult {
-  FlowState state = FlowState::arrested;
+  FlowState state = FlowState::too_short;
   std::string reason;
   int equilibrated = -1;  // index of the first equilibrated window; -1 unless steady
 };
