@@ -104,7 +104,13 @@ dem::SettleResult settle(dem::Engine& engine, const Case& c, bool quiet) {
 }
 
 // The checkpoint's case must be this case: a resumed run with other parameters would be neither.
-void refuse_changed_case(const std::string& stored_case, const Case& c, const std::string& ckpt) {
+// Thread counts are no parameters: a run continued on more or fewer cores (a session on a busier
+// machine) is the same run, as one started on them would be.
+void refuse_changed_case(const std::string& stored_case, const Case& resumed, const std::string& ckpt) {
+  Case c = resumed;
+  const Case stored = read_case_text(stored_case, ckpt);
+  c.dem.threads = stored.dem.threads;
+  c.cg.threads = stored.cg.threads;
   if (const std::string now = format_case(c); stored_case != now) {
     const std::string changes = case_changes(stored_case, now);
     throw ConfigError(c.path, 0, "", "",

@@ -174,9 +174,9 @@ TEST_CASE("an interrupted run is not started over by mistake, nor resumed into a
   CHECK_FALSE(fs::exists(out));
   fs::rename(dir / "aside", out + ".partial");
 
-  // and the run resumes as it should
+  // and the run resumes as it should, on other thread counts too (no parameters of the run)
   CHECK(slurp(dir / "run.ckpt.h5") == ckpt);
-  r = run_sift(run + opts + " --resume");
+  r = run_sift(run + opts + " --threads 2 --set cg.threads=2 --resume");
   INFO(r.output);
   CHECK((r.status == 0 || r.status == 1));
   check_complete_run_file(out);
