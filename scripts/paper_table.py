@@ -34,6 +34,8 @@ PAPER = {
     "D_pde_fit": "—",
     "mean_l1": "—",
     "verdict": "—",
+    "max_overlap": "—",
+    "wall_s": "—",
 }
 
 ROWS = [
@@ -52,6 +54,8 @@ ROWS = [
     ("D_pde_fit", "D, PDE least squares [mm²/s]"),
     ("mean_l1", "mean L1(φ_l DEM, seeded PDE)"),
     ("verdict", "verdict"),
+    ("max_overlap", "largest overlap [% of d_s]"),
+    ("wall_s", "DEM wall time [s] (threads)"),
 ]
 
 SCALE = {"q_eq9": 1e3, "q_wrel": 1e3, "q_com": 1e3, "q_pde_fit": 1e3, "D_pde_fit": 1e6}
@@ -81,6 +85,10 @@ def run_values(path):
         for name in ("t90_dem", "t90_pde", "mean_l1"):
             v[name] = (float(cmp[name]) if name in cmp else np.nan, np.nan)
         v["verdict"] = str(cmp.get("verdict", "none"))
+        dem = f["dem"].attrs
+        v["max_overlap"] = (100 * float(dem.get("max_overlap", np.nan)), np.nan)
+        v["wall_s"] = (float(dem.get("wall_s", np.nan)), np.nan)
+        v["threads"] = int(dem.get("threads", 0))
         return v
 
 
@@ -92,12 +100,28 @@ def cell(values):
     if not ok.any():
         return "n/a"
     x, b = x[ok], b[ok]
-    digits = lambda y: f"{y:.3g}"
-    block = f" [b {digits(np.nanmean(b))}]" if np.isfinite(b).any() else ""
     if len(x) == 1:
-        return (f"{digits(x[0])} ± {digits(b[0])}" if np.isfinite(b[0]) else digits(x[0])) + " (1 seed)"
+        return (pm(x[0], b[0]) if np.isfinite(b[0]) else f"{x[0]:.3g}") + " (1 seed)"
     spread = np.std(x, ddof=1) / np.sqrt(len(x))
-    return f"{digits(x.mean())} ± {digits(spread)}{block} ({len(x)} seeds)"
+    block = f" [b {rounded(np.nanmean(b), decimals(np.nanmean(b)))}]" if np.isfinite(b).any() else ""
+    return f"{pm(x.mean(), spread)}{block} ({len(x)} seeds)"
+
+
+def decimals(err):
+    """Decimal places that give an error two significant digits."""
+    return max(0, 1 - int(np.floor(np.log10(abs(err))))) if err > 0 else 3
+
+
+def rounded(y, places):
+    return f"{y:.{places}f}".replace("-", "−")
+
+
+def pm(value, err):
+    """value ± err, the error to two significant digits and the value to the same place."""
+    if not np.isfinite(err) or err <= 0:
+        return f"{value:.3g}"
+    places = decimals(err)
+    return f"{rounded(value, places)} ± {rounded(err, places)}"
 
 
 def parse(args):
@@ -139,6 +163,8 @@ def main(args):
         for label in labels:
             if name == "verdict":
                 cells.append(", ".join(v["verdict"] for v in runs[label]))
+            elif name == "wall_s":
+                cells.append(", ".join(f"{v['wall_s'][0]:.0f} ({v['threads']})" for v in runs[label]))
             else:
                 cells.append(cell([v.get(name, (np.nan, np.nan)) for v in runs[label]]))
         print(f"| {text} | {PAPER[name]} | " + " | ".join(cells) + " |")

@@ -166,7 +166,7 @@ Analysis analyse(const Case& c, const std::vector<cg::CgWindowResult>& windows, 
   cmp.mean_w_rel = mean_of(w_rel);
 
   // Step 5: the verdict.
-  const Verdict v = judge({cmp.mean_l1, cmp.max_com_error, cmp.rise_dem, cmp.rise_pde}, c.verify);
+  const Verdict v = judge({cmp.mean_l1, cmp.max_com_error, cmp.rise_dem, cmp.rise_pde}, c.verify, c.units);
   cmp.pass = v.pass;
   cmp.verdict_reason = v.reason;
   a.comparison = cmp;

@@ -121,6 +121,10 @@ TEST_CASE("verdict: each [verify] threshold fails on its own, and all met pass",
   fails_with({0.16, 0.05, 1.0, 1.2}, "verify.l1_max");
   fails_with({0.10, 0.11, 1.0, 1.2}, "verify.com_max");
   fails_with({0.10, 0.05, 1.0, 1.6}, "verify.rise_max");   // 60% off
+  // An SI case names the rises in metres (d_s = 0.6 mm: 1 and 1.6 d_s).
+  const Units si{true, 0.6e-3, 2400.0, 9.81};
+  CHECK(judge({0.10, 0.05, 1.0, 1.6}, v, si).reason.find("rise 0.00096 m (PDE) against 0.0006 m (DEM)") !=
+        std::string::npos);
   fails_with({0.10, 0.05, -0.1, -0.1}, "did not rise");
   v.require_rise = false;
   CHECK(judge({0.10, 0.05, -0.1, -0.1}, v).pass);

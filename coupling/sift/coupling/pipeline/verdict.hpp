@@ -19,6 +19,7 @@ struct Verdict {
   std::string reason;  // the thresholds met, or every one that failed ("; "-separated)
 };
 
-Verdict judge(const ComparisonMeasures& m, const VerifyParams& v);
+// units: the case's, for the lengths the reason names (metres in an SI case).
+Verdict judge(const ComparisonMeasures& m, const VerifyParams& v, const Units& units = {});
 
 }  // namespace sift::coupling
