@@ -27,6 +27,14 @@ std::vector<double> resolved_output_times(const PdeParams& params) {
 
 Integrator resolved_integrator(const PdeParams& params) {
   const SegregationRhs rhs(params);
+  if (params.scheme == Scheme::central4) {
+    // Unlimited fourth-order fluxes: for resolved diffusive solutions, with the implicit BDF.
+    if (!rhs.has_diffusion())
+      throw std::invalid_argument("pde: the central4 scheme needs diffusion (D > 0)");
+    if (params.integrator != Integrator::automatic && params.integrator != Integrator::cvode)
+      throw std::invalid_argument("pde: the central4 scheme runs with the cvode integrator only");
+    return Integrator::cvode;
+  }
   switch (params.integrator) {
     case Integrator::cvode: return Integrator::cvode;
     case Integrator::erk: return Integrator::erk;
@@ -53,6 +61,7 @@ std::string scheme_name(const PdeParams& params) {
     case Scheme::godunov_first_order: return "godunov-first-order";
     case Scheme::godunov_weno3: return "godunov-weno3";
     case Scheme::central: return "central";
+    case Scheme::central4: return "central4";
     case Scheme::godunov_muscl:
       switch (params.limiter) {
         case Limiter::minmod: return "godunov-muscl-minmod";

@@ -15,6 +15,7 @@ namespace sift::continuum {
 namespace {
 
 // J(i, k) from the face derivatives: face j adds -dG_j/dz to cell j-1 and +dG_j/dz to cell j.
+// Only the band's entries are touched: a face's stencil lies within the scheme's bandwidth.
 int band_jacobian(sunrealtype, N_Vector y, N_Vector, SUNMatrix J, void* user_data, N_Vector,
                   N_Vector, N_Vector) {
   auto* adapter = static_cast<sundials::RhsAdapter*>(user_data);
@@ -25,11 +26,12 @@ int band_jacobian(sunrealtype, N_Vector y, N_Vector, SUNMatrix J, void* user_dat
     SUNMatZero(J);
     const int n = rhs.cells();
     const double inv_dz = 1.0 / rhs.grid().dz();
+    constexpr int W = SegregationRhs::stencil_width, O = SegregationRhs::stencil_offset;
     for (int j = 1; j < n; ++j) {
-      for (int m = 0; m < 4; ++m) {
-        const double g = dG[4 * j + m];
+      for (int m = 0; m < W; ++m) {
+        const double g = dG[W * j + m];
         if (g == 0.0) continue;
-        const int k = j - 2 + m;
+        const int k = j - O + m;
         SM_ELEMENT_B(J, j - 1, k) -= g * inv_dz;
         SM_ELEMENT_B(J, j, k) += g * inv_dz;
       }

@@ -25,6 +25,8 @@ SegregationRhs::SegregationRhs(const PdeParams& params)
   if (!std::isfinite(params.q)) throw std::invalid_argument("pde: q must be finite");
   if (!(params.D >= 0.0) || !std::isfinite(params.D))
     throw std::invalid_argument("pde: diffusivity D must be finite and >= 0");
+  if (scheme_ == Scheme::central4 && params.cells < 4)
+    throw std::invalid_argument("pde: the central4 scheme needs at least 4 cells");
   min_D_ = std::numeric_limits<double>::infinity();
   for (int j = 0; j <= cells(); ++j) {
     const double z = grid_.face(j);
@@ -37,6 +39,43 @@ SegregationRhs::SegregationRhs(const PdeParams& params)
     max_D_ = std::max(max_D_, D);
     min_D_ = std::min(min_D_, D);
   }
+}
+
+namespace {
+// Fourth-order face values and derivatives (times dz) from four cell averages: the derivative
+// of the quartic through the primitive's values at the five cell boundaries. Interior faces are
+// centred on cells j-2 .. j+1; the face above the bottom wall cell uses cells 0..3, the one
+// below the top wall cell n-4 .. n-1.
+constexpr double c4_value_centred[4] = {-1.0 / 12, 7.0 / 12, 7.0 / 12, -1.0 / 12};
+constexpr double c4_slope_centred[4] = {1.0 / 12, -15.0 / 12, 15.0 / 12, -1.0 / 12};
+constexpr double c4_value_bottom[4] = {3.0 / 12, 13.0 / 12, -5.0 / 12, 1.0 / 12};
+constexpr double c4_slope_bottom[4] = {-11.0 / 12, 9.0 / 12, 3.0 / 12, -1.0 / 12};
+constexpr double c4_value_top[4] = {1.0 / 12, -5.0 / 12, 13.0 / 12, 3.0 / 12};
+constexpr double c4_slope_top[4] = {1.0 / 12, -3.0 / 12, -9.0 / 12, 11.0 / 12};
+}  // namespace
+
+SegregationRhs::Central4Stencil SegregationRhs::central4_stencil(int j) const {
+  if (j == 1) return {0, c4_value_bottom, c4_slope_bottom};
+  if (j == cells() - 1) return {cells() - 4, c4_value_top, c4_slope_top};
+  return {j - 2, c4_value_centred, c4_slope_centred};
+}
+
+void SegregationRhs::central4_total_fluxes(std::span<const double> phi) const {
+  const int n = cells();
+  double* G = flux_.data();
+  for (int j = 1; j < n; ++j) {
+    const Central4Stencil s = central4_stencil(j);
+    // Weighted differences from the first cell (the value weights sum to one, the slope
+    // weights to zero): a uniform state has exactly its value and a zero slope, no round-off.
+    const double base = phi[s.first];
+    double value = base, slope = 0.0;
+    for (int m = 1; m < 4; ++m) {
+      value += s.value[m] * (phi[s.first + m] - base);
+      slope += s.slope[m] * (phi[s.first + m] - base);
+    }
+    G[j] = q_face_[j] * value * (1.0 - value) - D_face_[j] * slope * inv_dz_;
+  }
+  G[0] = G[n] = 0.0;
 }
 
 double SegregationRhs::cell_peclet() const {
@@ -74,6 +113,17 @@ void SegregationRhs::compute_segregation_fluxes(std::span<const double> phi) con
       // Both face values are the mean, and the Godunov flux of equal states is F itself.
       segregation_fluxes(phi, [](double, double c, double p) { return 0.5 * (c + p); });
       break;
+    case Scheme::central4: {
+      const int n = cells();
+      for (int j = 1; j < n; ++j) {
+        const Central4Stencil s = central4_stencil(j);
+        double value = phi[s.first];  // as in central4_total_fluxes
+        for (int m = 1; m < 4; ++m) value += s.value[m] * (phi[s.first + m] - phi[s.first]);
+        flux_[j] = q_face_[j] * value * (1.0 - value);
+      }
+      flux_[0] = flux_[n] = 0.0;
+      break;
+    }
     case Scheme::godunov_weno3:
       segregation_fluxes(phi, [](double m, double c, double p) { return weno3_face(m, c, p); });
       break;
@@ -99,6 +149,7 @@ double SegregationRhs::segregation_face_flux(int j, const double* v) const {
   switch (scheme_) {
     case Scheme::godunov_first_order: break;
     case Scheme::central: phi_L = phi_R = 0.5 * (v[1] + v[2]); break;
+    case Scheme::central4: break;  // face_flux_jacobian differentiates it on its own stencil
     case Scheme::godunov_weno3:
       phi_L = weno3_face(v[0], v[1], v[2]);
       phi_R = weno3_face(v[3], v[2], v[1]);
@@ -125,8 +176,21 @@ double SegregationRhs::segregation_face_flux(int j, const double* v) const {
 
 void SegregationRhs::face_flux_jacobian(std::span<const double> phi, std::vector<double>& dG) const {
   const int n = cells();
-  dG.assign(4 * static_cast<std::size_t>(n + 1), 0.0);
+  constexpr int W = stencil_width, O = stencil_offset;
+  dG.assign(W * static_cast<std::size_t>(n + 1), 0.0);
   constexpr double sigma = 1e-8;
+  if (scheme_ == Scheme::central4) {
+    // G_j = q F(value) - D slope / dz, both linear in the stencil's cells: exact derivatives.
+    for (int j = 1; j < n; ++j) {
+      const Central4Stencil s = central4_stencil(j);
+      double value = 0.0;
+      for (int m = 0; m < 4; ++m) value += s.value[m] * phi[s.first + m];
+      const double dF = q_face_[j] * (1.0 - 2.0 * value);
+      for (int m = 0; m < 4; ++m)
+        dG[W * j + (s.first + m - j + O)] = dF * s.value[m] - D_face_[j] * s.slope[m] * inv_dz_;
+    }
+    return;
+  }
   const int first_m = bandwidth() == 1 ? 1 : 0, last_m = bandwidth() == 1 ? 2 : 3;
   for (int j = 1; j < n; ++j) {
     int cell[4];
@@ -141,11 +205,11 @@ void SegregationRhs::face_flux_jacobian(std::span<const double> phi, std::vector
       if (k < 0 || k >= n) continue;
       double w[4];
       for (int r = 0; r < 4; ++r) w[r] = v[r] + (cell[r] == k ? sigma : 0.0);
-      dG[4 * j + m] = (segregation_face_flux(j, w) - G0) / sigma;
+      dG[W * j + m + (O - 2)] = (segregation_face_flux(j, w) - G0) / sigma;
     }
     // Diffusive part of G_j = -D_j (phi_j - phi_{j-1}) / dz.
-    dG[4 * j + 1] += D_face_[j] * inv_dz_;
-    dG[4 * j + 2] -= D_face_[j] * inv_dz_;
+    dG[W * j + O - 1] += D_face_[j] * inv_dz_;
+    dG[W * j + O] -= D_face_[j] * inv_dz_;
   }
 }
 
@@ -156,6 +220,8 @@ void SegregationRhs::segregation(std::span<const double> phi, std::span<double> 
 }
 
 void SegregationRhs::diffusion(std::span<const double> phi, std::span<double> dphi_dt) const {
+  if (scheme_ == Scheme::central4)  // its diffusion is not the tridiagonal operator IMEX solves
+    throw std::invalid_argument("pde: the central4 scheme has no IMEX split (use cvode)");
   // Diffusive flux -D dphi/dz at interior faces; D_face_ is zero at the walls.
   const int n = cells();
   const double* p = phi.data();
@@ -169,8 +235,14 @@ void SegregationRhs::diffusion(std::span<const double> phi, std::span<double> dp
 }
 
 void SegregationRhs::operator()(std::span<const double> phi, std::span<double> dphi_dt) const {
-  compute_segregation_fluxes(phi);
   const int n = cells();
+  if (scheme_ == Scheme::central4) {
+    central4_total_fluxes(phi);
+    const double* G = flux_.data();
+    for (int i = 0; i < n; ++i) dphi_dt[i] = -(G[i + 1] - G[i]) * inv_dz_;
+    return;
+  }
+  compute_segregation_fluxes(phi);
   const double* p = phi.data();
   const double* f = flux_.data();
   const double* D = D_face_.data();

@@ -436,9 +436,11 @@ std::vector<KeySpec> build_schema() {
                              {{"muscl", Scheme::godunov_muscl},
                               {"weno3", Scheme::godunov_weno3},
                               {"first-order", Scheme::godunov_first_order},
-                              {"central", Scheme::central}},
+                              {"central", Scheme::central},
+                              {"central4", Scheme::central4}},
                              "segregation flux: Godunov with MUSCL, WENO3 or no reconstruction; "
-                             "central (unlimited, for smooth diffusive cases)"));
+                             "central or fourth-order central4 (unlimited, for smooth diffusive "
+                             "cases; central4 with pde.integrator cvode)"));
   k.push_back(choice<continuum::Limiter>(
       "pde.limiter", [](Case& c) -> continuum::Limiter& { return c.pde.limiter; },
       {{"mc", continuum::Limiter::mc},

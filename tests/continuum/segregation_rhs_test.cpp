@@ -19,7 +19,7 @@ PdeParams params_with(Scheme scheme, double D, int cells = 16) {
   return p;
 }
 const Scheme all_schemes[] = {Scheme::godunov_muscl, Scheme::godunov_weno3,
-                              Scheme::godunov_first_order, Scheme::central};
+                              Scheme::godunov_first_order, Scheme::central, Scheme::central4};
 }  // namespace
 
 TEST_CASE("A uniform state moves only at the walls: large leave the base cell, enter the top", "[continuum][rhs]") {
@@ -43,7 +43,7 @@ TEST_CASE("Pure and segregated states are stationary", "[continuum][rhs]") {
       rhs(phi, dphi);
       for (double d : dphi) CHECK(d == 0.0);
     }
-    if (s == Scheme::central) continue;  // central smears a jump by construction
+    if (s == Scheme::central || s == Scheme::central4) continue;  // they smear a jump by construction
     std::vector<double> segregated(rhs.cells(), 0.0);
     for (int i = rhs.cells() / 2; i < rhs.cells(); ++i) segregated[i] = 1.0;  // large on top
     rhs(segregated, dphi);
@@ -113,4 +113,43 @@ TEST_CASE("Face values of q and D come from the profiles; invalid input is rejec
   bad = params_with(Scheme::godunov_muscl, 0.0);
   bad.q_profile = {{1.0, 0.0}, {1.0, 1.0}};  // descending z
   CHECK_THROWS_AS(SegregationRhs(bad), std::invalid_argument);
+}
+
+TEST_CASE("The banded Jacobian assembled from the face derivatives is the right-hand side's",
+          "[continuum][rhs]") {
+  // J(i, k) as the BDF integrator assembles it (cvode_bdf.cpp), against central differences of
+  // the full right-hand side, column by column; every entry outside the scheme's band is zero.
+  PdeParams p = params_with(Scheme::godunov_muscl, 0.03, 12);
+  p.D_profile = {{0.0, 2.0}, {0.01, 0.05}};
+  for (Scheme s : all_schemes) {
+    p.scheme = s;
+    const SegregationRhs rhs(p);
+    const int n = rhs.cells(), W = SegregationRhs::stencil_width, O = SegregationRhs::stencil_offset;
+    std::vector<double> phi(n);
+    for (int i = 0; i < n; ++i) phi[i] = 0.5 + 0.3 * std::sin(0.9 * i + 0.2);
+    std::vector<double> dG;
+    rhs.face_flux_jacobian(phi, dG);
+    std::vector<double> J(n * n, 0.0);
+    const double inv_dz = 1.0 / rhs.grid().dz();
+    for (int j = 1; j < n; ++j)
+      for (int m = 0; m < W; ++m) {
+        const int k = j - O + m;
+        if (dG[W * j + m] == 0.0) continue;
+        REQUIRE((k >= 0 && k < n));
+        J[(j - 1) * n + k] -= dG[W * j + m] * inv_dz;
+        J[j * n + k] += dG[W * j + m] * inv_dz;
+      }
+    for (int k = 0; k < n; ++k) {
+      std::vector<double> up = phi, down = phi, f_up(n), f_down(n);
+      up[k] += 1e-6;
+      down[k] -= 1e-6;
+      rhs(up, f_up);
+      rhs(down, f_down);
+      for (int i = 0; i < n; ++i) {
+        INFO("scheme " << static_cast<int>(s) << " J(" << i << ", " << k << ")");
+        CHECK(J[i * n + k] == Approx((f_up[i] - f_down[i]) / 2e-6).margin(1e-5 * inv_dz * inv_dz));
+        if (std::abs(i - k) > rhs.bandwidth()) CHECK(J[i * n + k] == 0.0);
+      }
+    }
+  }
 }

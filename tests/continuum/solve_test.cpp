@@ -55,6 +55,33 @@ TEST_CASE("D: the transient with diffusion converges at second order (Pe = 10, 1
   }
 }
 
+TEST_CASE("central4 converges at fourth order on the steady state and the transient (Pe = 10, 100)",
+          "[continuum][convergence]") {
+  for (double Pe : {10.0, 100.0}) {
+    INFO("Pe = " << Pe);
+    PdeParams c = make_case(1.0, 1.0 / Pe, 0.4, InitialKind::inverse, 0, 1.0);
+    c.t_end = exact_solution_for(c)->valid_from();
+    c.output_times = {c.t_end};
+    c.scheme = Scheme::central4;
+    c.rtol = 1e-10;
+    c.atol = 1e-13;
+    for (double o : observed_orders(c, Pe < 50 ? 25 : 100, 3)) CHECK(o >= 3.5);
+    PdeParams d = make_case(1.0, 1.0 / Pe, 0.3, InitialKind::uniform, 0, 0.3);
+    d.scheme = Scheme::central4;
+    d.rtol = 1e-10;
+    d.atol = 1e-13;
+    for (double o : observed_orders(d, Pe < 50 ? 25 : 100, 3)) CHECK(o >= 3.5);
+    d.cells = 200;
+    check_mass_and_bounds(solve(d), 1e-12, 1e-6);
+  }
+  PdeParams bad = make_case(1.0, 0.0, 0.3, InitialKind::uniform, 50, 0.3);
+  bad.scheme = Scheme::central4;
+  CHECK_THROWS_AS(solve(bad), std::invalid_argument);  // no diffusion
+  bad.D = 0.01;
+  bad.integrator = Integrator::arkode;
+  CHECK_THROWS_AS(solve(bad), std::invalid_argument);  // no IMEX split
+}
+
 TEST_CASE("Mass and bounds hold at every output on shock cases", "[continuum][bounds]") {
   for (InitialKind kind : {InitialKind::uniform, InitialKind::inverse, InitialKind::normal}) {
     for (double phi_l : {0.01, 0.5, 0.99}) {

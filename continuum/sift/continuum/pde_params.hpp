@@ -9,7 +9,10 @@ namespace sift::continuum {
 
 // central: F at the mean of the two cell values, second order without a limiter; bounded only
 // while the cell Peclet number max|q| dz / min D is at most 2 (then the scheme is an M-matrix).
-enum class Scheme { godunov_muscl, godunov_weno3, godunov_first_order, central };
+// central4: fourth-order finite volumes for smooth diffusive solutions: F and D dphi/dz at the
+// face's point value and derivative from the four nearest cell averages (one-sided at the faces
+// next to a wall); no limiter, so like central it is for resolved diffusive cases; BDF only.
+enum class Scheme { godunov_muscl, godunov_weno3, godunov_first_order, central, central4 };
 // automatic: erk when D = 0 everywhere, else cvode (BDF) when the cell Peclet number
 // max|q| dz / min D is at most PdeParams::peclet_switch, else arkode (IMEX). arkode with D = 0
 // runs erk. erk is the explicit SSP Runge-Kutta method at a fixed CFL step (continuum.md).

@@ -23,10 +23,15 @@ class SegregationRhs {
 
   const Grid& grid() const { return grid_; }
   int cells() const { return grid_.cells; }
-  // Half-bandwidth of d(rhs)/d(phi): 2 for the reconstructed fluxes, 1 for first order and central.
+  // Half-bandwidth of d(rhs)/d(phi): 2 for the reconstructed fluxes, 1 for first order and
+  // central, 3 for central4 (its one-sided faces next to the walls reach three cells away).
   int bandwidth() const {
+    if (scheme_ == Scheme::central4) return 3;
     return scheme_ == Scheme::godunov_first_order || scheme_ == Scheme::central ? 1 : 2;
   }
+  // The face derivatives of face_flux_jacobian: per face, the cells j - stencil_offset ..
+  // j - stencil_offset + stencil_width - 1.
+  static constexpr int stencil_width = 6, stencil_offset = 3;
 
   // Full right-hand side: segregation plus diffusion.
   void operator()(std::span<const double> phi, std::span<double> dphi_dt) const;
@@ -41,8 +46,8 @@ class SegregationRhs {
   double diffusion_diagonal(int i) const { return -(D_face_[i] + D_face_[i + 1]) * inv_dz2_; }
 
   // Derivatives of the total flux G_j at each interior face j with respect to the cells
-  // j-2 .. j+1 of its stencil: dG[4 j + m] = dG_j / dphi_{j-2+m} (zero for cells outside the
-  // grid; the mirrored wall values are folded into the wall cell). The segregation part is a
+  // j-3 .. j+2 around it: dG[6 j + m] = dG_j / dphi_{j-3+m} (zero for cells outside the grid
+  // or the scheme's stencil; the mirrored wall values are folded into the wall cell). The segregation part is a
   // one-sided difference quotient with increment 1e-8 (phi is O(1) by construction), the
   // diffusion part exact. Assembling J(i,k) from these face derivatives makes every column sum
   // of the Jacobian vanish to round-off, which is what keeps Newton corrections conservative.
@@ -64,6 +69,15 @@ class SegregationRhs {
   void compute_segregation_fluxes(std::span<const double> phi) const;
   // Segregation flux at interior face j from the stencil values (phi_{j-2}, .., phi_{j+1}).
   double segregation_face_flux(int j, const double* stencil) const;
+  // central4 at interior face j: the first cell of its four-cell stencil, and the weights that
+  // give the face's point value and its derivative times dz from those cells' averages.
+  struct Central4Stencil {
+    int first;
+    const double* value;
+    const double* slope;
+  };
+  Central4Stencil central4_stencil(int j) const;
+  void central4_total_fluxes(std::span<const double> phi) const;  // G into flux_
 
   Grid grid_;
   Scheme scheme_;
