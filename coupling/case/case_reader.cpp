@@ -324,6 +324,19 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where) {
   auto& p = c.pde;
   if (!p.output_times.empty() && p.output_times.back() > p.t_end * (1 + eps))
     check.fail("pde.output_times", "a time after pde.t_end", "every time <= pde.t_end");
+  // central4 (unlimited fourth-order fluxes) has no IMEX split and no meaning without diffusion.
+  if (p.scheme == continuum::Scheme::central4) {
+    if (p.integrator != continuum::Integrator::automatic &&
+        p.integrator != continuum::Integrator::cvode)
+      check.fail("pde.integrator", "central4 has no IMEX split or explicit form",
+                 "\"auto\" or \"cvode\" with pde.scheme = \"central4\"");
+    if (c.is_given("pde.cells") && p.cells < 4)
+      check.fail("pde.cells", "central4's stencil spans 4 cells", ">= 4 with pde.scheme = \"central4\"");
+    // Unless given, sift run fits D from the DEM; a D given as zero stays zero.
+    if (c.is_given("pde.diffusivity") && !(p.D > 0) && c.pde_D_file.empty())
+      check.fail("pde.diffusivity", "central4 needs diffusion",
+                 "> 0 (or pde.diffusivity_file) with pde.scheme = \"central4\"");
+  }
   const bool profile = p.initial.kind == continuum::InitialKind::profile;
   if (profile && c.pde_initial_file.empty())
     check.fail("pde.initial.kind", "a profile needs pde.initial.file", "set pde.initial.file");

@@ -6,8 +6,10 @@
 #include <catch2/catch.hpp>
 
 #include <string>
+#include <vector>
 
 #include "cli/support/run_sift.hpp"
+#include "sift/continuum/solve.hpp"
 #include "sift/coupling/case/case_reader.hpp"
 #include "sift/dem/engine.hpp"
 
@@ -49,6 +51,32 @@ TEST_CASE("check and run agree on every scene and engine precondition", "[cli][c
     CHECK(good.status == 0);
     CHECK_NOTHROW(sift::dem::Engine(with(r.key + "=" + r.good)));
   }
+}
+
+TEST_CASE("check and the PDE solver agree on the central4 scheme's preconditions", "[cli][check]") {
+  const std::string q = case_path("quick.toml");
+  const std::vector<std::string> central4 = {"pde.scheme=\"central4\"", "pde.diffusivity=0.01"};
+  struct Bad {
+    std::string set, key;
+  } bad[] = {{"pde.integrator=\"arkode\"", "pde.integrator"},
+             {"pde.diffusivity=0", "pde.diffusivity"},
+             {"pde.cells=3", "pde.cells"}};
+  for (const auto& b : bad) {
+    const auto r = run_sift("check " + q + " --set " + central4[0] + " --set " + central4[1] +
+                            " --set " + b.set);
+    INFO(b.set << ": " << r.output);
+    CHECK(r.status == 2);
+    CHECK(r.output.find("key '" + b.key + "'") != std::string::npos);
+    // The solver's own refusal of the same parameters (read past the check by hand).
+    sift::continuum::PdeParams p = sift::coupling::read_case(q, central4).pde;
+    if (b.key == "pde.integrator") p.integrator = sift::continuum::Integrator::arkode;
+    if (b.key == "pde.diffusivity") p.D = 0.0;
+    if (b.key == "pde.cells") p.cells = 3;
+    CHECK_THROWS_AS(sift::continuum::solve(p), std::invalid_argument);
+  }
+  const auto good = run_sift("check " + q + " --set " + central4[0] + " --set " + central4[1]);
+  CHECK(good.status == 0);
+  CHECK_NOTHROW(sift::continuum::solve(sift::coupling::read_case(q, central4).pde));
 }
 
 TEST_CASE("check bounds the work and memory a case implies, and names the key that raises them",
