@@ -4,8 +4,9 @@
 // measurement, writes docs/pde_work_precision.tsv (for scripts/plot_work_precision.py) and the
 // pde_work_precision section of docs/performance.md.
 //   pde_work_precision [--quick] [--scipy] [--reps N] [--budget-ms MS] [--write-docs]
-// --quick (3 grids, one scheme, two tolerances, ~40 s) only prints: the committed table and TSV
-// come from the full run (~7 minutes). --scipy runs only the comparison with the SciPy peer.
+// --quick (3 grids, one scheme, two tolerances, ~40 s) only prints; the committed table and TSV
+// come from the full run with --write-docs (~7 minutes for sift's matrix, then about 4 for the
+// SciPy comparison). --scipy runs only the comparison with the SciPy peer.
 //
 // The SciPy peer (bench/scipy_mol.py, run here with Debian's /usr/bin/python3): the same PDE by
 // central finite volumes and solve_ivp's BDF with a tridiagonal Jacobian sparsity, as a SciPy
@@ -14,7 +15,7 @@
 // side is compared: the ratio of their CPU times (thread CPU time here, process CPU time there,
 // medians; CPU rather than wall time so that a loaded machine slows neither side's count).
 // A series (case, scheme, integrator, rtol) stops refining once one solve takes longer than the
-// budget (default 400 ms, 150 ms with --quick), which keeps the full run under ten minutes.
+// budget (default 400 ms, 150 ms with --quick), which keeps sift's matrix under ten minutes.
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -130,9 +131,10 @@ PeerPoint sift_point(PdeParams p, int reps) {
 
 // Runs bench/scipy_mol.py; nullopt (with the reason printed) when it cannot.
 std::optional<PeerPoint> scipy_point(const PdeParams& p, int reps) {
+  // Python's warnings go to stderr, which the bench shows only when the peer fails.
   const std::string cmd = fmt::format(
-      "/usr/bin/python3 {}/bench/scipy_mol.py {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {} {:.3g} "
-      "{:.3g} {} 2>&1",
+      "/usr/bin/python3 '{}/bench/scipy_mol.py' {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {} {:.3g} "
+      "{:.3g} {}",
       SIFT_SOURCE_DIR, p.q, p.D, p.h, p.initial.phi_large, p.t_end, p.cells, p.rtol, p.atol, reps);
   FILE* pipe = popen(cmd.c_str(), "r");
   if (!pipe) return std::nullopt;
@@ -143,7 +145,8 @@ std::optional<PeerPoint> scipy_point(const PdeParams& p, int reps) {
     fmt::print("scipy peer failed ({}): {}\n", cmd, text.substr(0, 400));
     return std::nullopt;
   }
-  std::istringstream in(text);
+  const auto at = text.find("median_ms ");
+  std::istringstream in(at == std::string::npos ? std::string() : text.substr(at));
   std::string word;
   double ms = 0;
   long nfev = 0;

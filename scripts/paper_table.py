@@ -55,7 +55,7 @@ ROWS = [
     ("mean_l1", "mean L1(φ_l DEM, seeded PDE)"),
     ("verdict", "verdict"),
     ("max_overlap", "largest overlap [% of d_s]"),
-    ("wall_s", "DEM wall time [s] (threads)"),
+    ("wall_s", "DEM wall time [s] (workers)"),
 ]
 
 SCALE = {"q_eq9": 1e3, "q_wrel": 1e3, "q_com": 1e3, "q_pde_fit": 1e3, "D_pde_fit": 1e6}
@@ -88,7 +88,9 @@ def run_values(path):
         dem = f["dem"].attrs
         v["max_overlap"] = (100 * float(dem.get("max_overlap", np.nan)), np.nan)
         v["wall_s"] = (float(dem.get("wall_s", np.nan)), np.nan)
-        v["threads"] = int(dem.get("threads", 0))
+        # the workers of the run's last segment (a resume may change them; wall_s sums all)
+        v["workers"] = (f"{int(dem['ranks'])} ranks" if "ranks" in dem else
+                        f"{int(dem.get('threads', 0))} threads")
         return v
 
 
@@ -164,7 +166,7 @@ def main(args):
             if name == "verdict":
                 cells.append(", ".join(v["verdict"] for v in runs[label]))
             elif name == "wall_s":
-                cells.append(", ".join(f"{v['wall_s'][0]:.0f} ({v['threads']})" for v in runs[label]))
+                cells.append(", ".join(f"{v['wall_s'][0]:.0f} ({v['workers']})" for v in runs[label]))
             else:
                 cells.append(cell([v.get(name, (np.nan, np.nan)) for v in runs[label]]))
         print(f"| {text} | {PAPER[name]} | " + " | ".join(cells) + " |")

@@ -42,8 +42,8 @@ SegregationRhs::SegregationRhs(const PdeParams& params)
 }
 
 namespace {
-// Fourth-order face values and derivatives (times dz) from four cell averages: the derivative
-// of the quartic through the primitive's values at the five cell boundaries. Interior faces are
+// Fourth-order face values and derivatives (times dz) from four cell averages: the first and
+// second derivatives of the quartic through the primitive's values at the five cell boundaries. Interior faces are
 // centred on cells j-2 .. j+1; the face above the bottom wall cell uses cells 0..3, the one
 // below the top wall cell n-4 .. n-1.
 constexpr double c4_value_centred[4] = {-1.0 / 12, 7.0 / 12, 7.0 / 12, -1.0 / 12};

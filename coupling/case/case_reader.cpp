@@ -332,8 +332,9 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where) {
                  "\"auto\" or \"cvode\" with pde.scheme = \"central4\"");
     if (c.is_given("pde.cells") && p.cells < 4)
       check.fail("pde.cells", "central4's stencil spans 4 cells", ">= 4 with pde.scheme = \"central4\"");
-    // Unless given, sift run fits D from the DEM; a D given as zero stays zero.
-    if (c.is_given("pde.diffusivity") && !(p.D > 0) && c.pde_D_file.empty())
+    // sift pde solves with pde.diffusivity (sift run with its fitted D, and without central4
+    // where no D was fitted), so the key must allow the solve.
+    if (!(p.D > 0) && c.pde_D_file.empty())
       check.fail("pde.diffusivity", "central4 needs diffusion",
                  "> 0 (or pde.diffusivity_file) with pde.scheme = \"central4\"");
   }

@@ -106,12 +106,24 @@ dem::SettleResult settle(dem::Engine& engine, const Case& c, bool quiet) {
 // The checkpoint's case must be this case: a resumed run with other parameters would be neither.
 // Thread counts are no parameters: a run continued on more or fewer cores (a session on a busier
 // machine) is the same run, as one started on them would be.
-void refuse_changed_case(const std::string& stored_case, const Case& resumed, const std::string& ckpt) {
-  Case c = resumed;
-  const Case stored = read_case_text(stored_case, ckpt);
-  c.dem.threads = stored.dem.threads;
-  c.cg.threads = stored.cg.threads;
-  if (const std::string now = format_case(c); stored_case != now) {
+// The texts are compared without their `threads = N` lines (dem.threads and cg.threads; no
+// other key of format_case's output is named so); the stored text is not read as a case again,
+// which would resolve its file paths from the checkpoint's folder.
+std::string without_thread_counts(const std::string& case_text) {
+  std::string out;
+  std::size_t at = 0;
+  while (at < case_text.size()) {
+    std::size_t end = case_text.find('\n', at);
+    end = end == std::string::npos ? case_text.size() : end + 1;
+    if (case_text.compare(at, 10, "threads = ") != 0) out.append(case_text, at, end - at);
+    at = end;
+  }
+  return out;
+}
+
+void refuse_changed_case(const std::string& stored_case, const Case& c, const std::string& ckpt) {
+  if (const std::string now = format_case(c);
+      without_thread_counts(stored_case) != without_thread_counts(now)) {
     const std::string changes = case_changes(stored_case, now);
     throw ConfigError(c.path, 0, "", "",
                       fmt::format("the case differs from the one the checkpoint {} was made "

@@ -74,6 +74,10 @@ TEST_CASE("check and the PDE solver agree on the central4 scheme's preconditions
     if (b.key == "pde.cells") p.cells = 3;
     CHECK_THROWS_AS(sift::continuum::solve(p), std::invalid_argument);
   }
+  // sift pde solves with pde.diffusivity, whose default is 0: refused unless given.
+  const auto unset = run_sift("check " + q + " --set " + central4[0]);
+  CHECK(unset.status == 2);
+  CHECK(unset.output.find("key 'pde.diffusivity'") != std::string::npos);
   const auto good = run_sift("check " + q + " --set " + central4[0] + " --set " + central4[1]);
   CHECK(good.status == 0);
   CHECK_NOTHROW(sift::continuum::solve(sift::coupling::read_case(q, central4).pde));

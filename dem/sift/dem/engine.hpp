@@ -65,8 +65,9 @@ class Engine {
   // flow, a binary collision at speed v about v t_c / (pi d). None of that stops a run. A run
   // stops when
   //   - an overlap exceeds OverlapWatch::limit of the smaller diameter (no contact law is valid),
-  //   - the largest overlap is above OverlapWatch::watch and has grown at every step for longer than a
-  //     contact lasts (t_c/dt steps: a collision's overlap grows only for t_c/2),
+  //   - the largest overlap is above OverlapWatch::watch and has grown at every step for longer than
+  //     any contact keeps closing (OverlapWatch::growth_limit_steps: max(t_c, 2 sqrt(d_s/g))/dt;
+  //     a collision closes for t_c/2, an enduring contact as long as the flow loads it),
   //   - the mechanical energy (Energy::total, which only dissipation may lower) rose between two
   //     checks (every energy_check_contact_times contact times) by more than
   //     energy_rise_tolerance of the kinetic + elastic energy: a source that is not there,

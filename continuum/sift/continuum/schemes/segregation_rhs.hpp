@@ -47,7 +47,8 @@ class SegregationRhs {
 
   // Derivatives of the total flux G_j at each interior face j with respect to the cells
   // j-3 .. j+2 around it: dG[6 j + m] = dG_j / dphi_{j-3+m} (zero for cells outside the grid
-  // or the scheme's stencil; the mirrored wall values are folded into the wall cell). The segregation part is a
+  // or the scheme's stencil; the mirrored wall values are folded into the wall cell). For
+  // central4 both parts are exact (G is F of a linear combination plus a linear term). The segregation part is a
   // one-sided difference quotient with increment 1e-8 (phi is O(1) by construction), the
   // diffusion part exact. Assembling J(i,k) from these face derivatives makes every column sum
   // of the Jacobian vanish to round-off, which is what keeps Newton corrections conservative.
