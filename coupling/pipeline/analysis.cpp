@@ -63,7 +63,7 @@ Analysis analyse(const Case& c, const std::vector<cg::CgWindowResult>& windows, 
   // Step 1: the state of the flow.
   std::vector<double> u;
   for (const auto& f : a.transient) u.push_back(f.value.u_mean);
-  const FlowStateResult flow = classify_flow(u);
+  const FlowStateResult flow = classify_flow(u, c.units);
   a.state = flow.state;
   a.state_reason = flow.reason;
   if (flow.state != FlowState::steady) return a;

@@ -18,9 +18,11 @@ std::string flow_state_name(FlowState s) {
   return "?";
 }
 
-FlowStateResult classify_flow(const std::vector<double>& u) {
+FlowStateResult classify_flow(const std::vector<double>& u, const Units& units) {
   using R = FlowStateRule;
   FlowStateResult r;
+  const char* unit = units.si ? "m/s" : "sqrt(g d_s)";
+  auto speed = [&](double v) { return units.to_user(v, Dim::velocity); };
   const std::size_t n = u.size();
   if (n < R::min_windows) {
     r.reason = fmt::format("only {} transient windows with samples; need at least {}", n, R::min_windows);
@@ -34,19 +36,19 @@ FlowStateResult classify_flow(const std::vector<double>& u) {
   const double u_before = mean(std::span(u).subspan(n - 2 * q4, q4));
   if (!(u_last > R::arrested_speed)) {
     r.state = FlowState::arrested;
-    r.reason = fmt::format("mean velocity {:.3g} sqrt(g d_s) at the end: the flow stopped", u_last);
+    r.reason = fmt::format("mean velocity {:.3g} {} at the end: the flow stopped", speed(u_last), unit);
     return r;
   }
   if ((u_last - u_before) / u_last > R::steady_change) {
     r.state = FlowState::accelerating;
     r.reason = fmt::format(
-        "mean velocity still rising: {:.3g} -> {:.3g} sqrt(g d_s) over the last windows",
-        u_before, u_last);
+        "mean velocity still rising: {:.3g} -> {:.3g} {} over the last windows", speed(u_before),
+        speed(u_last), unit);
     return r;
   }
   r.state = FlowState::steady;
-  r.reason = fmt::format("mean velocity {:.3g} sqrt(g d_s), changing {:.1f}% at the end", u_last,
-                         100 * (u_last - u_before) / u_last);
+  r.reason = fmt::format("mean velocity {:.3g} {}, changing {:.1f}% at the end", speed(u_last),
+                         unit, 100 * (u_last - u_before) / u_last);
   for (std::size_t k = 0; k < n; ++k)
     if (u[k] >= R::equilibrated_fraction * u_last) {
       r.equilibrated = static_cast<int>(k);

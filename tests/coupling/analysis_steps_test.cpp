@@ -41,6 +41,9 @@ TEST_CASE("flow state: steady with t_e at 90% of the final speed, accelerating, 
 
   // Too few windows to judge, and a flow that equilibrates in the last two windows.
   CHECK(classify_flow({1, 1, 1}).state == FlowState::too_short);
+  // An SI case's reason names m/s: the final 2 sqrt(g d_s) at d_s = 0.6 mm is 0.153 m/s.
+  const Units si{true, 0.6e-3, 2400.0, 9.81};
+  CHECK(classify_flow(u, si).reason.find("mean velocity 0.153 m/s") != std::string::npos);
   // Five windows: the last against the one before is flat, but t_e is window 3 of 5.
   const FlowStateResult late = classify_flow({0.1, 0.1, 0.1, 1.0, 1.0});
   CHECK(late.state == FlowState::accelerating);

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "sift/coupling/case/case.hpp"
+
 namespace sift::coupling {
 
 // too_short: fewer transient windows than a judgement needs (a run cut short, not a stopped flow).
@@ -28,7 +30,8 @@ struct FlowStateResult {
   int equilibrated = -1;  // index of the first equilibrated window; -1 unless steady
 };
 
-// u: the mean downslope velocity of each transient window, in time order (sqrt(g d_s)).
-FlowStateResult classify_flow(const std::vector<double>& u);
+// u: the mean downslope velocity of each transient window, in time order (sqrt(g d_s)); the
+// thresholds are in those units, the reason's speeds in the case's (m/s in an SI case).
+FlowStateResult classify_flow(const std::vector<double>& u, const Units& units = {});
 
 }  // namespace sift::coupling
