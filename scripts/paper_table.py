@@ -10,7 +10,8 @@ read n/a.
 Usage: scripts/paper_table.py LABEL=RUN.h5[,RUN.h5...] ... [--equal LABEL=CG.h5[,CG.h5...]]
   RUN.h5: `sift run` files of one scene (seeds); CG.h5: `sift cg RUN.h5 --set cg.split="equal"`
   files of those runs (for B with the equal split), matched to their runs by the source_run
-  attribute `sift cg` writes. Markdown on stdout.
+  attribute `sift cg` writes, or, when none matches (RUN.h5 are docs/data extracts), by
+  position. Markdown on stdout.
 (Debian python3-numpy, python3-h5py.)"""
 import sys
 
@@ -90,7 +91,7 @@ def run_values(path):
         v["wall_s"] = (float(dem.get("wall_s", np.nan)), np.nan)
         # the workers of the run's last segment (a resume may change them; wall_s sums all)
         v["workers"] = (f"{int(dem['ranks'])} ranks" if "ranks" in dem else
-                        f"{int(dem.get('threads', 0))} threads")
+                        f"{int(dem.get('threads', 0))} thread{'s' if int(dem.get('threads', 0)) != 1 else ''}")
         return v
 
 
@@ -150,6 +151,14 @@ def main(args):
             with h5py.File(p, "r") as f:
                 src = f.attrs.get("source_run", "")
                 by_source[src.decode() if isinstance(src, bytes) else src] = steady(f, "B")
+        names = [r.split("/")[-1] for r in scenes[label]]
+        if not any(k.split("/")[-1] in names for k in by_source) and len(paths) == len(names):
+            # extracts (docs/data) carry no frames and another name: pair in the order given
+            print(f"--equal {label}: paired with the runs in the order given", file=sys.stderr)
+            for v, p in zip(runs[label], paths):
+                with h5py.File(p, "r") as f:
+                    v["B_equal"] = steady(f, "B")
+            continue
         for run_path, v in zip(scenes[label], runs[label]):
             match = [k for k in by_source if k and (k == run_path or k.endswith("/" + run_path.split("/")[-1]))]
             if len(match) != 1:
