@@ -43,9 +43,9 @@ SegregationRhs::SegregationRhs(const PdeParams& params)
 
 namespace {
 // Fourth-order face values and derivatives (times dz) from four cell averages: the first and
-// second derivatives of the quartic through the primitive's values at the five cell boundaries. Interior faces are
-// centred on cells j-2 .. j+1; the face above the bottom wall cell uses cells 0..3, the one
-// below the top wall cell n-4 .. n-1.
+// second derivatives of the quartic through the primitive's values at the five cell
+// boundaries. Interior faces are centred on cells j-2 .. j+1; the face above the bottom wall
+// cell uses cells 0..3, the one below the top wall cell n-4 .. n-1.
 constexpr double c4_value_centred[4] = {-1.0 / 12, 7.0 / 12, 7.0 / 12, -1.0 / 12};
 constexpr double c4_slope_centred[4] = {1.0 / 12, -15.0 / 12, 15.0 / 12, -1.0 / 12};
 constexpr double c4_value_bottom[4] = {3.0 / 12, 13.0 / 12, -5.0 / 12, 1.0 / 12};
@@ -60,20 +60,26 @@ SegregationRhs::Central4Stencil SegregationRhs::central4_stencil(int j) const {
   return {j - 2, c4_value_centred, c4_slope_centred};
 }
 
-void SegregationRhs::central4_total_fluxes(std::span<const double> phi) const {
+SegregationRhs::Central4Face SegregationRhs::central4_face(const Central4Stencil& s,
+                                                          std::span<const double> phi) {
+  // Weighted differences from the first cell (the value weights sum to one, the slope weights
+  // to zero): a uniform state has exactly its value and a zero slope, no round-off.
+  const double base = phi[s.first];
+  Central4Face f{base, 0.0};
+  for (int m = 1; m < 4; ++m) {
+    f.value += s.value[m] * (phi[s.first + m] - base);
+    f.slope += s.slope[m] * (phi[s.first + m] - base);
+  }
+  return f;
+}
+
+void SegregationRhs::central4_fluxes(std::span<const double> phi, bool with_diffusion) const {
   const int n = cells();
   double* G = flux_.data();
   for (int j = 1; j < n; ++j) {
-    const Central4Stencil s = central4_stencil(j);
-    // Weighted differences from the first cell (the value weights sum to one, the slope
-    // weights to zero): a uniform state has exactly its value and a zero slope, no round-off.
-    const double base = phi[s.first];
-    double value = base, slope = 0.0;
-    for (int m = 1; m < 4; ++m) {
-      value += s.value[m] * (phi[s.first + m] - base);
-      slope += s.slope[m] * (phi[s.first + m] - base);
-    }
-    G[j] = q_face_[j] * value * (1.0 - value) - D_face_[j] * slope * inv_dz_;
+    const Central4Face f = central4_face(central4_stencil(j), phi);
+    G[j] = q_face_[j] * f.value * (1.0 - f.value) -
+           (with_diffusion ? D_face_[j] * f.slope * inv_dz_ : 0.0);
   }
   G[0] = G[n] = 0.0;
 }
@@ -113,17 +119,7 @@ void SegregationRhs::compute_segregation_fluxes(std::span<const double> phi) con
       // Both face values are the mean, and the Godunov flux of equal states is F itself.
       segregation_fluxes(phi, [](double, double c, double p) { return 0.5 * (c + p); });
       break;
-    case Scheme::central4: {
-      const int n = cells();
-      for (int j = 1; j < n; ++j) {
-        const Central4Stencil s = central4_stencil(j);
-        double value = phi[s.first];  // as in central4_total_fluxes
-        for (int m = 1; m < 4; ++m) value += s.value[m] * (phi[s.first + m] - phi[s.first]);
-        flux_[j] = q_face_[j] * value * (1.0 - value);
-      }
-      flux_[0] = flux_[n] = 0.0;
-      break;
-    }
+    case Scheme::central4: central4_fluxes(phi, false); break;
     case Scheme::godunov_weno3:
       segregation_fluxes(phi, [](double m, double c, double p) { return weno3_face(m, c, p); });
       break;
@@ -183,9 +179,7 @@ void SegregationRhs::face_flux_jacobian(std::span<const double> phi, std::vector
     // G_j = q F(value) - D slope / dz, both linear in the stencil's cells: exact derivatives.
     for (int j = 1; j < n; ++j) {
       const Central4Stencil s = central4_stencil(j);
-      double value = 0.0;
-      for (int m = 0; m < 4; ++m) value += s.value[m] * phi[s.first + m];
-      const double dF = q_face_[j] * (1.0 - 2.0 * value);
+      const double dF = q_face_[j] * (1.0 - 2.0 * central4_face(s, phi).value);
       for (int m = 0; m < 4; ++m)
         dG[W * j + (s.first + m - j + O)] = dF * s.value[m] - D_face_[j] * s.slope[m] * inv_dz_;
     }
@@ -237,7 +231,7 @@ void SegregationRhs::diffusion(std::span<const double> phi, std::span<double> dp
 void SegregationRhs::operator()(std::span<const double> phi, std::span<double> dphi_dt) const {
   const int n = cells();
   if (scheme_ == Scheme::central4) {
-    central4_total_fluxes(phi);
+    central4_fluxes(phi, true);
     const double* G = flux_.data();
     for (int i = 0; i < n; ++i) dphi_dt[i] = -(G[i + 1] - G[i]) * inv_dz_;
     return;

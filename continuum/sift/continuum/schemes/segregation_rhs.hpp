@@ -47,10 +47,10 @@ class SegregationRhs {
 
   // Derivatives of the total flux G_j at each interior face j with respect to the cells
   // j-3 .. j+2 around it: dG[6 j + m] = dG_j / dphi_{j-3+m} (zero for cells outside the grid
-  // or the scheme's stencil; the mirrored wall values are folded into the wall cell). For
-  // central4 both parts are exact (G is F of a linear combination plus a linear term). The segregation part is a
-  // one-sided difference quotient with increment 1e-8 (phi is O(1) by construction), the
-  // diffusion part exact. Assembling J(i,k) from these face derivatives makes every column sum
+  // or the scheme's stencil; the mirrored wall values are folded into the wall cell). The
+  // segregation part is a one-sided difference quotient with increment 1e-8 (phi is O(1) by
+  // construction), the diffusion part exact; for central4 both are exact (G is F of a linear
+  // combination of the cells plus a linear term). Assembling J(i,k) from these face derivatives makes every column sum
   // of the Jacobian vanish to round-off, which is what keeps Newton corrections conservative.
   void face_flux_jacobian(std::span<const double> phi, std::vector<double>& dG) const;
 
@@ -78,7 +78,12 @@ class SegregationRhs {
     const double* slope;
   };
   Central4Stencil central4_stencil(int j) const;
-  void central4_total_fluxes(std::span<const double> phi) const;  // G into flux_
+  struct Central4Face {
+    double value, slope;  // the point value and dz times the derivative at the face
+  };
+  static Central4Face central4_face(const Central4Stencil& s, std::span<const double> phi);
+  // Into flux_: the segregation flux at each face, minus the diffusive flux if asked.
+  void central4_fluxes(std::span<const double> phi, bool with_diffusion) const;
 
   Grid grid_;
   Scheme scheme_;
