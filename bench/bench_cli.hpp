@@ -42,6 +42,21 @@ inline std::string take_value_option(int& argc, char** argv, const char* name) {
   return value;
 }
 
+// Removes the flag `name` from argv and returns whether it was there.
+inline bool take_flag(int& argc, char** argv, const char* name) {
+  bool found = false;
+  int out = 1;
+  for (int k = 1; k < argc; ++k) {
+    if (std::strcmp(argv[k], name) == 0) {
+      found = true;
+      continue;
+    }
+    argv[out++] = argv[k];
+  }
+  argc = out;
+  return found;
+}
+
 // The 1-minute load average.
 inline std::string load_average() {
   std::ifstream in("/proc/loadavg");

@@ -2,11 +2,12 @@
 // OpenMP threads, on the paper scene (6481 flowing particles on an 83.3 x 5 base) and on a 4x
 // longer copy of it (linear scaling), with contact recording off and on.
 //
-//   dem_throughput [--quick] [--from RUN.ckpt.h5]
+//   dem_throughput [--quick] [--from RUN.ckpt.h5 [--only-from]]
 //
 // --from adds the real workload: the state of a `sift run` checkpoint (a flow as it is at that
 // point of the run, with its own case's parameters, springs and reference flow), so that bench
-// and run can be compared on the same scene.
+// and run can be compared on the same scene. --only-from measures that workload alone (no
+// settling, no synthetic rows, no table for docs/performance.md).
 //
 // Prints `dem_throughput scene=... threads=... particles=... steps=... median_s=...
 // particle_steps_per_s=...` per measurement and writes the table into docs/performance.md.
@@ -92,16 +93,41 @@ void measure(std::vector<Row>& rows, int runs) {
 int main(int argc, char** argv) {
   sift::bench::take_write_docs_flag(argc, argv);
   const std::string from = sift::bench::take_value_option(argc, argv, "--from");
-  const bool quick = sift::bench::quick_flag(argc, argv, "dem_throughput", " [--from RUN.ckpt.h5]");
+  const bool only_from = sift::bench::take_flag(argc, argv, "--only-from");
+  const bool quick =
+      sift::bench::quick_flag(argc, argv, "dem_throughput", " [--from RUN.ckpt.h5 [--only-from]]");
+  if (only_from && from.empty()) {
+    fmt::print(stderr, "dem_throughput: --only-from needs --from RUN.ckpt.h5\n");
+    return 2;
+  }
   const long long steps = quick ? 400 : 2000;
   const int runs = quick ? 3 : 7;
+
+  std::vector<Row> rows;
+  std::string from_note;
+  if (!from.empty()) {
+    std::string case_toml;
+    const State state = sift::coupling::read_checkpoint(from, &case_toml);
+    const sift::coupling::Case c = sift::coupling::read_case_text(case_toml, from);
+    const double t = static_cast<double>(state.step) * c.dem.time_step;
+    const std::string tu = c.units.si ? " s" : "";
+    from_note = fmt::format(" run_flow is the state of `{}` at t = {:.4g}{} (its case's parameters, "
+                            "dt = {:.4g}{}, skin {} d_s).", from,
+                            c.units.to_user(t, sift::coupling::Dim::time), tu,
+                            c.units.to_user(c.dem.time_step, sift::coupling::Dim::time), tu,
+                            c.dem.skin);
+    for (int threads : {1, 2}) rows.push_back(checkpoint_row("run_flow", c.dem, state, threads, steps));
+  }
+  if (only_from) {
+    measure(rows, runs);
+    return 0;
+  }
 
   // Settle: the loose packing falls onto the base and starts to flow.
   const DemParams paper = sift::bench::paper_params();
   const double settle_time = quick ? 8.0 : 15.0;
   const auto settled = sift::bench::settled_paper_chute(settle_time);
 
-  std::vector<Row> rows;
   const Scene one = sift::bench::replicate(*settled, 1), four = sift::bench::replicate(*settled, 4);
   // The workload of cases/paper-r1.5-soft.toml: the same flowing packing with the MercuryDPM
   // driver's t_c = 4e-4 s (0.0511 sqrt(d_s/g)) and dt = t_c/50, ten times the stiff step, so
@@ -115,17 +141,8 @@ int main(int argc, char** argv) {
     rows.push_back(make_row("paper_x4", paper, four, threads, false, steps / 4));
     rows.push_back(make_row("paper_soft", soft, one, threads, false, steps));
   }
-  std::string from_note;
-  if (!from.empty()) {
-    std::string case_toml;
-    const State state = sift::coupling::read_checkpoint(from, &case_toml);
-    const sift::coupling::Case c = sift::coupling::read_case_text(case_toml, from);
-    const double t = static_cast<double>(state.step) * c.dem.time_step;
-    from_note = fmt::format(" run_flow is the state of `{}` at t = {:.4g} (its case's parameters, "
-                            "dt = {:.4g}, skin {}).", from, c.units.to_user(t, sift::coupling::Dim::time),
-                            c.dem.time_step, c.dem.skin);
-    for (int threads : {1, 2}) rows.push_back(checkpoint_row("run_flow", c.dem, state, threads, steps));
-  }
+  // The checkpoint rows (made first, above) last, as the table has always listed them.
+  std::rotate(rows.begin(), rows.begin() + (from.empty() ? 0 : 2), rows.end());
   measure(rows, runs);
 
   std::string md =

@@ -5,7 +5,13 @@
 // threads / MPI ranks, the engines interleaved run by run. LAMMPS's time is its own "Loop time"
 // (no dumps in the timed part: one at each end); sift's the wall time of Engine::advance.
 //
-//   dem_vs_lammps [--quick]      (needs lmp on PATH or $SIFT_LMP; mpirun for 2 ranks)
+//   dem_vs_lammps [--quick] [--from RUN.ckpt.h5]   (needs lmp on PATH or $SIFT_LMP; mpirun
+//                                                   for 2 ranks)
+//
+// --from replaces the settled stiff chute by the real workload: the state of a `sift run`
+// checkpoint (positions, velocities, spins; the springs start afresh on both engines, since a
+// LAMMPS data file carries none) with its own case's parameters, e.g. the soft paper scene in
+// steady flow, where lists are rebuilt every ~30 steps instead of every ~700.
 //
 // Prints `dem_vs_lammps engine=... workers=... median_s=... particle_steps_per_s=...` lines and
 // a table with the ratio sift / LAMMPS per worker count. Never writes a tracked file.
@@ -23,6 +29,8 @@
 
 #include "bench_cli.hpp"
 #include "paper_chute.hpp"
+#include "sift/coupling/case/case_reader.hpp"
+#include "sift/coupling/io/checkpoint.hpp"
 #include "sift/coupling/lammps/lammps_deck.hpp"
 #include "sift/coupling/lammps/lammps_process.hpp"
 #include "sift/dem/engine.hpp"
@@ -40,7 +48,8 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const bool quick = sift::bench::quick_flag(argc, argv, "dem_vs_lammps");
+  const std::string from = sift::bench::take_value_option(argc, argv, "--from");
+  const bool quick = sift::bench::quick_flag(argc, argv, "dem_vs_lammps", " [--from RUN.ckpt.h5]");
   const auto lmp = coupling::lammps::find_lmp();
   if (!lmp) {
     fmt::print(stderr, "dem_vs_lammps: no lmp (scripts/install-deps --with-lammps, or $SIFT_LMP)\n");
@@ -48,8 +57,26 @@ int main(int argc, char** argv) {
   }
   const long long steps = quick ? 500 : 4000;
   const int runs = quick ? 1 : 3;
-  const dem::DemParams paper = sift::bench::paper_params();
-  const dem::Scene scene = sift::bench::replicate(*sift::bench::settled_paper_chute(quick ? 4.0 : 15.0), 1);
+  dem::DemParams paper = sift::bench::paper_params();
+  std::string what = "the settled stiff paper chute (t_c = 0.005, dt = 1e-4)";
+  dem::Scene scene;
+  if (from.empty()) {
+    scene = sift::bench::replicate(*sift::bench::settled_paper_chute(quick ? 4.0 : 15.0), 1);
+  } else {
+    std::string case_toml;
+    const dem::State state = coupling::read_checkpoint(from, &case_toml);
+    const coupling::Case c = coupling::read_case_text(case_toml, from);
+    paper = c.dem;
+    paper.threads = 1;
+    dem::Engine e(paper);
+    e.restore_state(state);
+    scene = sift::bench::replicate(e, 1);
+    const std::string tu = c.units.si ? " s" : "";
+    what = fmt::format("the state of {} at t = {:.4g}{} (t_c = {:.4g}{}, dt = {:.4g}{}, skin {} d_s)",
+                       from, c.units.to_user(e.time(), coupling::Dim::time), tu,
+                       c.units.to_user(paper.contact_time, coupling::Dim::time), tu,
+                       c.units.to_user(paper.time_step, coupling::Dim::time), tu, paper.skin);
+  }
   const double particles = static_cast<double>(scene.position.size());
 
   const fs::path dir = fs::temp_directory_path() / ("sift_dem_vs_lammps_" + std::to_string(::getpid()));
@@ -66,8 +93,8 @@ int main(int argc, char** argv) {
     deck << coupling::lammps::input_deck(paper, scene, seg);
   }
   const std::regex loop_time(R"(Loop time of ([0-9.eE+-]+) on)");
-  fmt::print("# {} particles, {} steps per run, median of {} runs, load {}\n", particles, steps, runs,
-             sift::bench::load_average());
+  fmt::print("# {}: {} particles, {} steps per run, median of {} runs, load {}\n", what, particles,
+             steps, runs, sift::bench::load_average());
   fmt::print("| workers | sift [particle-steps/s] | LAMMPS [particle-steps/s] | sift / LAMMPS |\n"
              "|---|---|---|---|\n");
   for (int workers : {1, 2}) {

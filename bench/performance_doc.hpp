@@ -4,6 +4,8 @@
 // section. Without --write-docs a benchmark prints its table and leaves the checkout alone.
 #include <fmt/core.h>
 
+#include "bench_cli.hpp"
+
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -19,12 +21,7 @@ inline bool& write_docs() {
 
 // Removes --write-docs from argv (so each benchmark's own option parsing never sees it).
 inline void take_write_docs_flag(int& argc, char** argv) {
-  int out = 1;
-  for (int k = 1; k < argc; ++k) {
-    if (std::strcmp(argv[k], "--write-docs") == 0) write_docs() = true;
-    else argv[out++] = argv[k];
-  }
-  argc = out;
+  if (take_flag(argc, argv, "--write-docs")) write_docs() = true;
 }
 
 inline void update_performance_section(const std::string& name, const std::string& markdown) {

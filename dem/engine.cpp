@@ -137,6 +137,7 @@ Engine::Engine(const DemParams& params, const Scene& scene)
     std::copy(order.begin(), order.end(), perm.begin() + n_flow);
     p_.permute_prefix(perm);
   }
+  pending_springs_.reset(threads_);
   wxi_x_.assign(n_flow, 0.0);
   wxi_y_.assign(n_flow, 0.0);
   wxi_z_.assign(n_flow, 0.0);
@@ -173,25 +174,31 @@ void Engine::build_lists_and_extend() {
 }
 
 void Engine::rebuild() {
+  pending_springs_.reset(threads_);
+  save_springs(0, 0, p_.n_flow);
   rebuild_begin(1, step_);
   builder_.rows(0);
-  rebuild_end();
+  assemble_lists();
+  restore_springs(0, p_.n_flow);
+}
+
+void Engine::save_springs(int shard, int begin, int end) {
+  if (nl_.row.empty()) return;  // the first build
+  SpringStore& springs = pending_springs_;
+  for (int i = begin; i < end; ++i) {
+    for (int k = nl_.row[i]; k < nl_.row[i + 1]; ++k)
+      if (nl_.xi_x[k] != 0.0 || nl_.xi_y[k] != 0.0 || nl_.xi_z[k] != 0.0)
+        springs.add(shard, p_.id[i], p_.id[nl_.j[k]], nl_.xi_x[k], nl_.xi_y[k], nl_.xi_z[k]);
+    for (int k = nl_.base_row[i]; k < nl_.base_row[i + 1]; ++k)
+      if (nl_.bxi_x[k] != 0.0 || nl_.bxi_y[k] != 0.0 || nl_.bxi_z[k] != 0.0)
+        springs.add(shard, p_.id[i], p_.id[nl_.base_j[k]], nl_.bxi_x[k], nl_.bxi_y[k],
+                    nl_.bxi_z[k]);
+  }
 }
 
 void Engine::rebuild_begin(int ranges, long long step) {
   const int nf = p_.n_flow;
-  // Keep the springs of touching pairs by id: the slots are about to be renumbered.
-  SpringStore& springs = pending_springs_;
-  springs = SpringStore{};
-  for (int i = 0; i < nf && !nl_.row.empty(); ++i) {
-    for (int k = nl_.row[i]; k < nl_.row[i + 1]; ++k)
-      if (nl_.xi_x[k] != 0.0 || nl_.xi_y[k] != 0.0 || nl_.xi_z[k] != 0.0)
-        springs.add(p_.id[i], p_.id[nl_.j[k]], nl_.xi_x[k], nl_.xi_y[k], nl_.xi_z[k]);
-    for (int k = nl_.base_row[i]; k < nl_.base_row[i + 1]; ++k)
-      if (nl_.bxi_x[k] != 0.0 || nl_.bxi_y[k] != 0.0 || nl_.bxi_z[k] != 0.0)
-        springs.add(p_.id[i], p_.id[nl_.base_j[k]], nl_.bxi_x[k], nl_.bxi_y[k], nl_.bxi_z[k]);
-  }
-  springs.finish(static_cast<int>(p_.size()));
+  pending_springs_.finish(static_cast<int>(p_.size()));
 
   // Wrap into the box, then sort the flowing particles by cell (locality in the loops). The
   // wraps' share of the potential energy is kept so that Energy sees unwrapped positions.
@@ -224,8 +231,7 @@ void Engine::set_reference_velocities() {
   for (int i = 0; i < nf; ++i) flow_.at(zr_[i], ur_[i], vr_[i]);
 }
 
-void Engine::rebuild_end() {
-  const int nf = p_.n_flow;
+void Engine::assemble_lists() {
   try {
     finish_lists();
   } catch (const SimulationError&) {
@@ -233,14 +239,17 @@ void Engine::rebuild_end() {
   } catch (const std::runtime_error& e) {
     throw SimulationError(t_, step_, -1, e.what());
   }
+  ++rebuilds_;
+}
+
+void Engine::restore_springs(int begin, int end) {
   const SpringStore& springs = pending_springs_;
-  for (int i = 0; i < nf; ++i) {
+  for (int i = begin; i < end; ++i) {
     for (int k = nl_.row[i]; k < nl_.row[i + 1]; ++k)
       springs.find(p_.id[i], p_.id[nl_.j[k]], nl_.xi_x[k], nl_.xi_y[k], nl_.xi_z[k]);
     for (int k = nl_.base_row[i]; k < nl_.base_row[i + 1]; ++k)
       springs.find(p_.id[i], p_.id[nl_.base_j[k]], nl_.bxi_x[k], nl_.bxi_y[k], nl_.bxi_z[k]);
   }
-  ++rebuilds_;
 }
 
 template <bool Record>
@@ -249,7 +258,8 @@ double Engine::force_phase(int t) {
   ForceView<Law> v{p_.x.data(),  p_.y.data(),  p_.z.data(),  p_.vx.data(), p_.vy.data(),
               p_.vz.data(), p_.wx.data(), p_.wy.data(), p_.wz.data(), p_.radius.data(),
               p_.species.data(), p_.fx.data(), p_.fy.data(), p_.fz.data(), p_.tx.data(),
-              p_.ty.data(), p_.tz.data(), box_.length, box_.width, dt_, &table_};
+              p_.ty.data(), p_.tz.data(), box_.length, box_.width, dt_, &table_,
+              params_.lever_arm == LeverArm::lammps ? 0.0 : 1.0};
   SlotRecord rec{rec_fx_.data(), rec_fy_.data(), rec_fz_.data(), rec_on_.data()};
   SlotRecord brec{brec_fx_.data(), brec_fy_.data(), brec_fz_.data(), brec_on_.data()};
   SlotRecord wrec{wrec_fx_.data(), wrec_fy_.data(), wrec_fz_.data(), wrec_on_.data()};
@@ -432,6 +442,7 @@ void Engine::advance_impl(long long n) {
   const long long step0 = step_;  // read before the region: thread 0 writes step_ inside it
   std::vector<double> moved(threads_, 0.0), overlap(threads_, 0.0);
   std::exception_ptr error;
+  std::vector<std::exception_ptr> save_error(threads_);  // each thread's own, read by thread 0
   Barrier barrier(threads_);
 #pragma omp parallel num_threads(threads_) if (threads_ > 1)
   {
@@ -449,10 +460,21 @@ void Engine::advance_impl(long long n) {
       double worst = 0.0;
       for (double m : moved) worst = std::max(worst, m);  // +inf: a non-finite state
       if (!std::isfinite(worst) || !bound.holds(std::sqrt(worst), tau, skin_, cutoff_, box_)) {
-        // The rebuild: thread 0 saves the springs, re-sorts and bins; every thread then finds
-        // the partners of its share of the rows; thread 0 assembles the lists.
+        // The rebuild: every thread saves the springs of its own rows; thread 0 re-sorts and
+        // bins; every thread finds the partners of its share of the rows; thread 0 assembles
+        // the lists; every thread restores the springs of its own new rows (which only it
+        // reads in the force loop, so no barrier follows).
+        try {
+          pending_springs_.clear(t);
+          save_springs(t, nl_.part[t], nl_.part[t + 1]);
+        } catch (...) {
+          save_error[t] = std::current_exception();  // std::bad_alloc
+        }
+        barrier.arrive_and_wait();
         if (t == 0) {
           try {
+            for (const auto& e : save_error)
+              if (e) std::rethrow_exception(e);
             check_state(worst);
             rebuild_begin(threads_, step);
           } catch (...) {
@@ -464,13 +486,14 @@ void Engine::advance_impl(long long n) {
         barrier.arrive_and_wait();
         if (t == 0 && !error) {
           try {
-            rebuild_end();
+            assemble_lists();
           } catch (...) {
             error = std::current_exception();
           }
         }
         barrier.arrive_and_wait();
         if (error) break;
+        restore_springs(nl_.part[t], nl_.part[t + 1]);
       }
       overlap[t] = force_phase<Record>(t);
       barrier.arrive_and_wait();

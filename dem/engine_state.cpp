@@ -128,21 +128,17 @@ void Engine::restore_state(const State& s) {
     p_.fx[k] = s.force[q], p_.fy[k] = s.force[q + 1], p_.fz[k] = s.force[q + 2];
     p_.tx[k] = s.torque[q], p_.ty[k] = s.torque[q + 1], p_.tz[k] = s.torque[q + 2];
   }
-  SpringStore springs;
+  SpringStore& springs = pending_springs_;
+  springs.reset(threads_);
   for (std::size_t m = 0; m < s.spring_i.size(); ++m) {
     if (s.spring_i[m] < 0 || s.spring_i[m] >= static_cast<int>(n) || s.spring_j[m] < 0 ||
         s.spring_j[m] >= static_cast<int>(n))
       fail("spring ids out of range");
-    springs.add(s.spring_i[m], s.spring_j[m], s.spring[3 * m], s.spring[3 * m + 1],
+    springs.add(0, s.spring_i[m], s.spring_j[m], s.spring[3 * m], s.spring[3 * m + 1],
                 s.spring[3 * m + 2]);
   }
   springs.finish(static_cast<int>(n));
-  for (int i = 0; i < nf; ++i) {
-    for (int k = nl_.row[i]; k < nl_.row[i + 1]; ++k)
-      springs.find(p_.id[i], p_.id[nl_.j[k]], nl_.xi_x[k], nl_.xi_y[k], nl_.xi_z[k]);
-    for (int k = nl_.base_row[i]; k < nl_.base_row[i + 1]; ++k)
-      springs.find(p_.id[i], p_.id[nl_.base_j[k]], nl_.bxi_x[k], nl_.bxi_y[k], nl_.bxi_z[k]);
-  }
+  restore_springs(0, nf);
   t_ = s.t;
   step_ = s.step;
   rebuilds_ = s.rebuilds;

@@ -3,8 +3,9 @@
 separation of the centres of mass z̄^l − z̄^s(t) and the mean downslope velocity u(t). The band
 of the separation combines the two centres' block errors as if independent (they are correlated
 within a window, so it is an estimate). All runs must share their units.
-Usage: scripts/plot_histories.py OUT_PREFIX LABEL=RUN.h5 ...
-  writes OUT_PREFIX_segregation.png and OUT_PREFIX_velocity.png
+Usage: scripts/plot_histories.py [--tmax T] OUT_PREFIX LABEL=RUN.h5 ...
+  writes OUT_PREFIX_segregation.png and OUT_PREFIX_velocity.png; --tmax keeps the windows
+  centred at t <= T (runs of different lengths on one axis)
 (Debian python3-matplotlib, python3-h5py.)"""
 import sys
 
@@ -16,17 +17,19 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 
-def main(prefix, args):
+def main(prefix, args, tmax=np.inf):
     runs = []
     for a in args:
         label, path = a.split("=", 1)
         with h5py.File(path, "r") as f:
             fit = f["fit"]
             si = f.attrs.get("units", "scaled") == "SI"
-            runs.append((label, si, np.asarray(fit["t"]),
-                         np.asarray(fit["com_l"]) - np.asarray(fit["com_s"]),
-                         np.hypot(np.asarray(fit["com_l_se"]), np.asarray(fit["com_s_se"])),
-                         np.asarray(fit["u_mean"]), np.asarray(fit["u_mean_se"])))
+            t = np.asarray(fit["t"])
+            keep = t <= tmax
+            runs.append((label, si, t[keep],
+                         (np.asarray(fit["com_l"]) - np.asarray(fit["com_s"]))[keep],
+                         np.hypot(np.asarray(fit["com_l_se"]), np.asarray(fit["com_s_se"]))[keep],
+                         np.asarray(fit["u_mean"])[keep], np.asarray(fit["u_mean_se"])[keep]))
     if len({r[1] for r in runs}) > 1:
         sys.exit("runs in SI and in scaled units: plot them separately")
     si = runs[0][1]
@@ -49,6 +52,10 @@ def main(prefix, args):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) < 3:
+    argv = sys.argv[1:]
+    tmax = np.inf
+    if argv[:1] == ["--tmax"]:
+        tmax, argv = float(argv[1]), argv[2:]
+    if len(argv) < 2:
         sys.exit(__doc__)
-    main(sys.argv[1], sys.argv[2:])
+    main(argv[0], argv[1:], tmax)

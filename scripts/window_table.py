@@ -2,14 +2,55 @@
 """Per transient window, several runs side by side (e.g. one case on two engines, or soft against
 stiff contacts): mean velocity, zbar_l - zbar_s, B (eq. 15) and B_kin with their block errors,
 and each run's DEM wall time and particle-steps per second (/dem wall_s, particle_steps_per_s).
-Usage: scripts/window_table.py LABEL=RUN.h5 ...   (Debian python3-numpy/h5py; Markdown on stdout)"""
+With --span T0 T1, also the mean over the windows centred in [T0, T1] of each quantity, ± the
+standard deviation of those windows over sqrt(their number) (the windows' scatter, so it holds
+whatever the correlation inside a window), and each run's difference from the first run in units
+of the two errors combined in quadrature (independent runs).
+Usage: scripts/window_table.py [--span T0 T1] LABEL=RUN.h5 ...   (Debian python3-numpy/h5py;
+Markdown on stdout)"""
 import sys
 
 import h5py
 import numpy as np
 
 
+NAMES = {"u": "mean velocity", "seg": "zbar_l - zbar_s", "B": "B (eq. 15)", "B_kin": "B_kin"}
+
+
+def span_table(runs, cols, t0, t1):
+    """Mean of each quantity over the windows centred in [t0, t1], with the windows' scatter."""
+    print(f"Windows centred in [{t0:g}, {t1:g}]: mean ± sd/sqrt(n) over the windows; "
+          f"difference from {runs[0]['label']} in combined errors.")
+    print()
+    print("| quantity | " + " | ".join(r["label"] for r in runs) + " |")
+    print("|---" * (1 + len(runs)) + "|")
+    for c in cols:
+        cells, ref = [], None
+        for r in runs:
+            t = r["t"]
+            v = r[c][0][: len(t)]
+            sel = (t >= t0) & (t <= t1)
+            n = int(sel.sum())
+            if n < 2:
+                cells.append("–")
+                continue
+            m, e = float(np.mean(v[sel])), float(np.std(v[sel], ddof=1) / np.sqrt(n))
+            cell = f"{m:.4g} ± {e:.2g} (n = {n})"
+            if ref is None:
+                ref = (m, e)
+            else:
+                z = (m - ref[0]) / np.hypot(e, ref[1])
+                cell += f", {100 * (m - ref[0]) / abs(ref[0]):+.2g}%, {z:+.1f}σ"
+            cells.append(cell)
+        print(f"| {NAMES[c]} | " + " | ".join(cells) + " |")
+    print()
+
+
 def main(args):
+    span = None
+    if args[:1] == ["--span"]:
+        span = (float(args[1]), float(args[2]))
+        args = args[3:]
     runs = []
     for a in args:
         label, path = a.split("=", 1)
@@ -33,6 +74,8 @@ def main(args):
               f"{r['rate']:.3g} particle-steps/s")
     print()
     cols = ["u", "seg", "B", "B_kin"]
+    if span:
+        span_table(runs, cols, *span)
     head = " | ".join(f"{c} {r['label']}" for c in cols for r in runs)
     print(f"| t | {head} |")
     print("|---" * (1 + len(cols) * len(runs)) + "|")

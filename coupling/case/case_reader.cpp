@@ -315,6 +315,14 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where) {
       check.fail("cg.sample_interval",
                  fmt::format("{:.6g} time steps, not a whole number: LAMMPS dumps every N steps", n),
                  "a multiple of dem.time_step " + with);
+    // LAMMPS's pair granular has one lever arm convention (dem::LeverArm).
+    if (d.lever_arm != dem::LeverArm::lammps) {
+      if (c.is_given("dem.lever_arm"))
+        check.fail("dem.lever_arm",
+                   "LAMMPS's pair granular takes the full radius in the surface velocity",
+                   "\"lammps\" (or unset) " + with + ", or dem.engine = \"sift\"");
+      d.lever_arm = dem::LeverArm::lammps;
+    }
     // LAMMPS's linear_history divides by k_t when a contact slides.
     if (!(d.tangential_stiffness_ratio > 0))
       check.fail("dem.tangential_stiffness_ratio", "no tangential spring " + with,

@@ -358,6 +358,12 @@ std::vector<KeySpec> build_schema() {
   k.push_back(number("dem.tangential_damping_ratio", Dim::none,
                      [](Case& c) -> double& { return c.dem.tangential_damping_ratio; },
                      non_negative(), "gamma_t / gamma_n"));
+  k.push_back(choice<dem::LeverArm>(
+      "dem.lever_arm", [](Case& c) -> dem::LeverArm& { return c.dem.lever_arm; },
+      {{"contact", dem::LeverArm::contact_point}, {"lammps", dem::LeverArm::lammps}},
+      "where the tangential force acts: \"contact\" at the middle of the overlap (a - delta/2 "
+      "in the surface velocity and the torque, DESIGN §2), \"lammps\" as LAMMPS (full radius in "
+      "the surface velocity; the engine's own with dem.engine = \"lammps\"), for cross-checks"));
   k.push_back(number("dem.skin", Dim::length, [](Case& c) -> double& { return c.dem.skin; },
                      open_closed(0, 2), "Verlet-list skin"));
   k.push_back(number("dem.base_coverage", Dim::none,

@@ -212,8 +212,13 @@ std::string summary_markdown(const Case& c, const Analysis& a, const DemRecord& 
     s += fmt::format("| mean w_l - w after t_e | {:.4g}{} |\n", m.mean_w_rel * vs, vu);
     s += fmt::format("| centre-of-mass rise after t_e, DEM / PDE | {:.4g} / {:.4g}{} |\n",
                      u.to_user(m.rise_dem, Dim::length), u.to_user(m.rise_pde, Dim::length), lu);
-    s += fmt::format("| time to 90% segregation, DEM / PDE | {:.4g} / {:.4g}{} |\n",
-                     u.to_user(m.t90_dem, Dim::time), u.to_user(m.t90_pde, Dim::time), tu);
+    // NaN: 90% was not reached before the last sample.
+    auto t90 = [&](double t) {
+      return std::isfinite(t) ? fmt::format("{:.4g}{}", u.to_user(t, Dim::time), tu)
+                              : std::string("not reached");
+    };
+    s += fmt::format("| time to 90% segregation, DEM / PDE | {} / {} |\n", t90(m.t90_dem),
+                     t90(m.t90_pde));
     s += fmt::format("\nVerdict: **{}** — {}\n", m.pass ? "pass" : "fail", m.verdict_reason);
   } else if (a.one_species && a.state == FlowState::steady) {
     s += "\nVerdict: **not applicable** — one species (a control run): segregation, q and the "

@@ -121,8 +121,22 @@ std::string without_thread_counts(const std::string& case_text) {
   return out;
 }
 
+// Keys that format_case writes since a later version: a checkpoint's case without the key's line
+// was made before it existed, that is with the behaviour its default keeps. Such a line of the
+// present case is dropped for the comparison when it holds the default; any other value is a
+// change. dem.lever_arm (2026-12-17): "contact" on sift's engine, "lammps" on LAMMPS (its own).
+std::string without_keys_added_since(const std::string& stored_case, std::string now,
+                                     const Case& c) {
+  const std::string lever =
+      c.engine == DemEngine::lammps ? "lever_arm = \"lammps\"\n" : "lever_arm = \"contact\"\n";
+  if (stored_case.find("\nlever_arm = ") == std::string::npos)
+    if (const std::size_t at = now.find("\n" + lever); at != std::string::npos)
+      now.erase(at + 1, lever.size());
+  return now;
+}
+
 void refuse_changed_case(const std::string& stored_case, const Case& c, const std::string& ckpt) {
-  if (const std::string now = format_case(c);
+  if (const std::string now = without_keys_added_since(stored_case, format_case(c), c);
       without_thread_counts(stored_case) != without_thread_counts(now)) {
     const std::string changes = case_changes(stored_case, now);
     throw ConfigError(c.path, 0, "", "",

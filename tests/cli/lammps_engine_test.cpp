@@ -26,6 +26,7 @@ TEST_CASE("lammps engine: unsupported settings are refused naming the key", "[cl
       {"--set output.frames_interval=1.0", "output.frames_interval"},
       {"--set cg.sample_interval=0.1001", "cg.sample_interval"},  // 250.25 time steps
       {"--set dem.tangential_stiffness_ratio=0.0", "dem.tangential_stiffness_ratio"},
+      {"--set 'dem.lever_arm=\"contact\"'", "dem.lever_arm"},  // pair granular has one lever arm
   };
   for (const auto& b : bad) {
     const auto r = check_lammps(b.set, "SIFT_LMP=/bin/true");
@@ -40,6 +41,11 @@ TEST_CASE("lammps engine: unsupported settings are refused naming the key", "[cl
     CHECK(r.status == 2);
     CHECK(has(r.output, "key 'dem.engine'"));
     CHECK(has(r.output, "install-deps --with-lammps"));
+  }
+  SECTION("LAMMPS's own lever arm may be named") {
+    const auto r = check_lammps("--set 'dem.lever_arm=\"lammps\"'", "SIFT_LMP=/bin/true");
+    INFO(r.output);
+    CHECK(r.status == 0);
   }
   SECTION("the quick case itself is accepted") {
     const auto r = check_lammps("", "SIFT_LMP=/bin/true");

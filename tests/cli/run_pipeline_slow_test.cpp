@@ -161,6 +161,22 @@ TEST_CASE("an interrupted run resumed from its checkpoint matches an uninterrupt
     wall_interrupted = c.root().attr_double("dem_wall_s");
   }
   CHECK(wall_interrupted > 0);
+  {
+    // A checkpoint made before dem.lever_arm existed holds no line for it: it resumes as the
+    // default (the bitwise checks below), and another value is a change of the case.
+    sift::h5::File c(ckpt.string(), sift::h5::File::Mode::read_write);
+    std::string stored = c.root().attr_string("case_toml");
+    const std::string line = "lever_arm = \"contact\"\n";
+    const std::size_t at = stored.find(line);
+    REQUIRE(at != std::string::npos);
+    stored.erase(at, line.size());
+    c.root().set_attr("case_toml", stored);
+  }
+  const auto changed = run_sift("run " + case_path("quick.toml") + " -o " + b + opts +
+                                " --set 'dem.lever_arm=\"lammps\"' --resume");
+  INFO(changed.output);
+  CHECK(changed.status == 2);
+  CHECK(changed.output.find("dem.lever_arm") != std::string::npos);
   const auto rb = run_sift("run " + case_path("quick.toml") + " -o " + b + opts + " --resume");
   INFO(rb.output);
   REQUIRE(fs::exists(b));

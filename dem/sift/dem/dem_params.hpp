@@ -6,6 +6,13 @@
 
 namespace sift::dem {
 
+// Where a contact's tangential part acts. contact_point is DESIGN §2: at the middle of the
+// overlap, lever arm l_i = a_i - delta/2 in the surface velocity and in the torque (the floor
+// wall alike). lammps is LAMMPS's convention, for cross-checks against that engine
+// (docs/engines.md): pair granular takes the full radius a_i in the surface velocity and
+// a_i - delta/2 in the torque, fix wall/gran the full radius in both.
+enum class LeverArm { contact_point, lammps };
+
 struct DemParams {
   int n_small = 1000;          // flowing small particles
   int n_large = 296;           // flowing large particles (equal volumes at size_ratio 1.5)
@@ -23,6 +30,7 @@ struct DemParams {
 
   double tangential_stiffness_ratio = 2.0 / 7.0;  // k_t / k_n
   double tangential_damping_ratio = 1.0;          // gamma_t / gamma_n
+  LeverArm lever_arm = LeverArm::contact_point;
   double skin = 0.2;                              // Verlet-list skin
   double base_coverage = 0.9;   // fraction of the random-sequential-addition jamming limit
   int base_layers = 1;          // 1: monolayer on z = 0; more: a thicker disordered base

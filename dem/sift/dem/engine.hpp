@@ -141,12 +141,20 @@ class Engine {
   void restore_state(const State& s);
 
  private:
-  void rebuild();                 // rebuild_begin(1, step_), rows, rebuild_end: one thread
-  // Springs kept by id, wrap, re-sort, reference flow, bin (one thread); `step` is the step
+  // A rebuild in phases, so that the threads of a parallel region share all but the middle
+  // ones: save_springs (each thread its own rows), rebuild_begin (one thread), the builder's
+  // rows (each thread a range), assemble_lists (one thread), restore_springs (each thread its
+  // own rows of the new list). rebuild() runs them all on one thread.
+  void rebuild();
+  // The touching pairs' springs of rows [begin, end) kept by id into shard `shard`: the slots
+  // are about to be renumbered.
+  void save_springs(int shard, int begin, int end);
+  // Springs collected, wrap, re-sort, reference flow, bin (one thread); `step` is the step
   // the current positions belong to.
   void rebuild_begin(int ranges, long long step);
   void set_reference_velocities();  // ur_, vr_ from flow_ at the reference heights
-  void rebuild_end();             // lists assembled, springs restored (one thread)
+  void assemble_lists();            // the builder's ranges joined, thread partition, ghosts
+  void restore_springs(int begin, int end);  // rows [begin, end) of the new list
   void finish_lists();
   void build_lists_and_extend();
   template <bool Record>

@@ -23,6 +23,9 @@ struct ForceView {
   double *fx, *fy, *fz, *tx, *ty, *tz;  // extended by the ghost entries
   double length, width, dt;
   const PairTable<typename Law::Params>* table;
+  // The share of delta/2 taken off a radius for the lever arm in the surface velocity: 1 for
+  // DESIGN §2's contact point, 0 for LAMMPS's full radius (LeverArm).
+  double velocity_lever_overlap = 1.0;
 };
 
 // Per-slot copy of the last contact forces, for listing contacts (only when recording).
@@ -63,7 +66,7 @@ double contact_rows(const ForceView<Law>& v, int begin, int end, const int* row,
   double* __restrict tz = v.tz;
   // Pair type t = s_i * n_species + s_j indexes the law's parameters.
   const typename Law::Params* __restrict params = v.table->data();
-  const double L = v.length, W = v.width, dt = v.dt;
+  const double L = v.length, W = v.width, dt = v.dt, vlo = 0.5 * v.velocity_lever_overlap;
 
   constexpr int batch = 256;
   alignas(64) int ci[batch], cj[batch], ck[batch], cp[batch];
@@ -108,13 +111,14 @@ double contact_rows(const ForceView<Law>& v, int begin, int end, const int* row,
       const double r = std::sqrt(cr2[q]), inv = 1.0 / r;
       const double nx = cdx[q] * inv, ny = cdy[q] * inv, nz = cdz[q] * inv;
       const double delta = ai + aj - r;
-      const double li = ai - 0.5 * delta, lj = aj - 0.5 * delta;
-      double ox = li * wx[pi], oy = li * wy[pi], oz = li * wz[pi];
+      const double li = ai - 0.5 * delta, lj = aj - 0.5 * delta;  // torque
+      const double ui = ai - vlo * delta, uj = aj - vlo * delta;  // surface velocity
+      double ox = ui * wx[pi], oy = ui * wy[pi], oz = ui * wz[pi];
       double rvx = vx[pi], rvy = vy[pi], rvz = vz[pi];
       if constexpr (Reaction) {
-        ox += lj * wx[j];
-        oy += lj * wy[j];
-        oz += lj * wz[j];
+        ox += uj * wx[j];
+        oy += uj * wy[j];
+        oz += uj * wz[j];
         rvx -= vx[j];
         rvy -= vy[j];
         rvz -= vz[j];
@@ -185,7 +189,8 @@ double wall_contacts(const ForceView<Law>& v, const int* cand, int begin, int en
       if constexpr (Record) rec.on[k] = 0;
       continue;
     }
-    const double li = ai - 0.5 * delta;
+    // The same lever in the surface velocity and the torque, for both conventions.
+    const double li = ai - 0.5 * v.velocity_lever_overlap * delta;
     // v = v_i - l_i w_i x e_z = v_i - l_i (w_y, -w_x, 0)
     const double rvx = v.vx[i] - li * v.wy[i], rvy = v.vy[i] + li * v.wx[i], rvz = v.vz[i];
     TangentialSpring xi{xi_x[i], xi_y[i], xi_z[i]};

@@ -6,24 +6,40 @@
 
 namespace sift::dem {
 
+// Records are collected in shards, one per thread, so that threads can add at once; a pair is
+// unique, so where it was added does not matter. The buffers keep their capacity from one
+// rebuild to the next (a rebuild every ~30 steps would otherwise fault their pages in anew).
 class SpringStore {
  public:
-  // Collect (id_i, id_j, xi oriented for i) records, then call finish(n_ids) once.
-  void add(int id_i, int id_j, double x, double y, double z) {
+  // Empties the store into `shards` empty shards; then add, then finish(n_ids) once.
+  void reset(int shards) {
+    shards_.resize(shards);
+    for (int k = 0; k < shards; ++k) clear(k);
+  }
+  // Empties one shard (its thread may do so while others add to theirs).
+  void clear(int shard) { shards_[shard].clear(); }
+
+  // Collect (id_i, id_j, xi oriented for i) records; one thread per shard at a time.
+  void add(int shard, int id_i, int id_j, double x, double y, double z) {
     if (id_i < id_j) {
-      rec_.push_back({id_i, id_j, x, y, z});
+      shards_[shard].push_back({id_i, id_j, x, y, z});
     } else {
-      rec_.push_back({id_j, id_i, -x, -y, -z});
+      shards_[shard].push_back({id_j, id_i, -x, -y, -z});
     }
   }
 
   void finish(int n_ids) {
     start_.assign(n_ids + 1, 0);
-    for (const auto& r : rec_) ++start_[r.lo + 1];
+    std::size_t n = 0;
+    for (const auto& s : shards_) {
+      n += s.size();
+      for (const auto& r : s) ++start_[r.lo + 1];
+    }
     for (int k = 0; k < n_ids; ++k) start_[k + 1] += start_[k];
-    sorted_.resize(rec_.size());
-    std::vector<int> fill(start_.begin(), start_.end() - 1);
-    for (const auto& r : rec_) sorted_[fill[r.lo]++] = r;
+    sorted_.resize(n);
+    fill_.assign(start_.begin(), start_.end() - 1);
+    for (const auto& s : shards_)
+      for (const auto& r : s) sorted_[fill_[r.lo]++] = r;
   }
 
   // The spring of the oriented pair (id_i, id_j), or false if it has none.
@@ -42,15 +58,14 @@ class SpringStore {
     return false;
   }
 
-  void clear() { rec_.clear(); }
-
  private:
   struct Record {
     int lo, hi;
     double x, y, z;
   };
-  std::vector<Record> rec_, sorted_;
-  std::vector<int> start_;
+  std::vector<std::vector<Record>> shards_;
+  std::vector<Record> sorted_;
+  std::vector<int> start_, fill_;
 };
 
 }  // namespace sift::dem
