@@ -32,6 +32,8 @@ struct Bound {
     if (lo == -inf) return fmt::format("{} {}", hi_open ? "<" : "<=", hi);
     return fmt::format("{}{}, {}{}", lo_open ? "(" : "[", lo, hi, hi_open ? ")" : "]");
   }
+  // The same interval with both ends multiplied by f > 0 (a bound in another unit).
+  Bound times(double f) const { return {lo * f, hi * f, lo_open, hi_open}; }
 };
 Bound positive() { return {0, inf, true, false}; }
 Bound non_negative() { return {0, inf, false, false}; }
@@ -44,13 +46,35 @@ std::string unit_text(Dim dim, const std::string& scaled, const std::string& si)
   return fmt::format("{} ({} in SI cases)", scaled, si);
 }
 
+const char* scaled_unit(Dim dim) {
+  switch (dim) {
+    case Dim::none: return "";
+    case Dim::length: return "d_s";
+    case Dim::time: return "sqrt(d_s/g)";
+    case Dim::velocity: return "sqrt(g d_s)";
+    case Dim::diffusivity: return "d_s sqrt(g d_s)";
+  }
+  return "";
+}
+
+const char* si_unit(Dim dim) {
+  switch (dim) {
+    case Dim::none: return "";
+    case Dim::length: return "m";
+    case Dim::time: return "s";
+    case Dim::velocity: return "m/s";
+    case Dim::diffusivity: return "m^2/s";
+  }
+  return "";
+}
+
 std::string dim_unit(Dim dim) {
   switch (dim) {
     case Dim::none: return "";
-    case Dim::length: return unit_text(dim, "d_s", "m");
-    case Dim::time: return unit_text(dim, "sqrt(d_s/g)", "s");
-    case Dim::velocity: return unit_text(dim, "sqrt(g d_s)", "m/s");
-    case Dim::diffusivity: return unit_text(dim, "d_s sqrt(g d_s)", "m^2/s");
+    case Dim::length:
+    case Dim::time:
+    case Dim::velocity:
+    case Dim::diffusivity: return unit_text(dim, scaled_unit(dim), si_unit(dim));
   }
   return "";
 }
@@ -120,7 +144,17 @@ KeySpec number(std::string key, Dim dim, NumberRef ref, Bound bound, std::string
     const double v = read_number(key, allowed, node, src);
     // Bounds of dimensional keys are in scaled units (d_s, sqrt(d_s/g)), whatever the case's.
     const double scaled = c.units.to_scaled(v, dim);
-    if (!bound.contains(scaled) || !std::isfinite(v)) fail(key, src, node, "out of range", allowed);
+    if (!bound.contains(scaled) || !std::isfinite(v)) {
+      // In an SI case say what the value is in scaled units and what the bound is in SI, so
+      // that a value written in d_s (skin = 0.25) is recognised as metres.
+      if (c.units.si && dim != Dim::none && std::isfinite(v))
+        fail(key, src, node,
+             fmt::format("out of range: {:.6g} {} is {:.4g} {}", v, si_unit(dim), scaled,
+                         scaled_unit(dim)),
+             fmt::format("{} {}, that is {} {} in this case", bound.text(), scaled_unit(dim),
+                         bound.times(c.units.scale(dim)).text(), si_unit(dim)));
+      fail(key, src, node, "out of range", allowed);
+    }
     ref(c) = scaled;
   };
   s.get = [ref, dim](const Case& c) {

@@ -112,4 +112,13 @@ TEST_CASE("bounds of dimensional keys apply in scaled units, so SI cases round-t
   const auto b = read_case_text(format_case(a), "si.toml");
   CHECK(format_case(b) == format_case(a));
   CHECK_THROWS_AS(read_case_text(text + "[dem]\nskin = 60.0\n", "si.toml"), ConfigError);  // 3 d_s
+  // The refusal names the value in scaled units and the bound in the case's SI units.
+  try {
+    read_case_text(text + "[dem]\nskin = 60.0\n", "si.toml");
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    INFO(what);
+    CHECK(what.find("60 m is 3 d_s") != std::string::npos);
+    CHECK(what.find("(0, 2] d_s, that is (0, 40] m") != std::string::npos);
+  }
 }
