@@ -12,6 +12,7 @@
 // Prints `dem_throughput scene=... threads=... particles=... steps=... median_s=...
 // particle_steps_per_s=...` per measurement and writes the table into docs/performance.md.
 #include "bench_cli.hpp"
+#include "checkpoint_workload.hpp"
 #include "paper_chute.hpp"
 #include "performance_doc.hpp"
 #include "sift/coupling/case/case_reader.hpp"
@@ -106,17 +107,10 @@ int main(int argc, char** argv) {
   std::vector<Row> rows;
   std::string from_note;
   if (!from.empty()) {
-    std::string case_toml;
-    const State state = sift::coupling::read_checkpoint(from, &case_toml);
-    const sift::coupling::Case c = sift::coupling::read_case_text(case_toml, from);
-    const double t = static_cast<double>(state.step) * c.dem.time_step;
-    const std::string tu = c.units.si ? " s" : "";
-    from_note = fmt::format(" run_flow is the state of `{}` at t = {:.4g}{} (its case's parameters, "
-                            "dt = {:.4g}{}, skin {} d_s).", from,
-                            c.units.to_user(t, sift::coupling::Dim::time), tu,
-                            c.units.to_user(c.dem.time_step, sift::coupling::Dim::time), tu,
-                            c.dem.skin);
-    for (int threads : {1, 2}) rows.push_back(checkpoint_row("run_flow", c.dem, state, threads, steps));
+    const auto w = sift::bench::read_checkpoint_workload(from);
+    from_note = " run_flow is " + w.description + ".";
+    for (int threads : {1, 2})
+      rows.push_back(checkpoint_row("run_flow", w.c.dem, w.state, threads, steps));
   }
   if (only_from) {
     measure(rows, runs);

@@ -28,9 +28,8 @@
 #include <unistd.h>
 
 #include "bench_cli.hpp"
+#include "checkpoint_workload.hpp"
 #include "paper_chute.hpp"
-#include "sift/coupling/case/case_reader.hpp"
-#include "sift/coupling/io/checkpoint.hpp"
 #include "sift/coupling/lammps/lammps_deck.hpp"
 #include "sift/coupling/lammps/lammps_process.hpp"
 #include "sift/dem/engine.hpp"
@@ -63,19 +62,13 @@ int main(int argc, char** argv) {
   if (from.empty()) {
     scene = sift::bench::replicate(*sift::bench::settled_paper_chute(quick ? 4.0 : 15.0), 1);
   } else {
-    std::string case_toml;
-    const dem::State state = coupling::read_checkpoint(from, &case_toml);
-    const coupling::Case c = coupling::read_case_text(case_toml, from);
-    paper = c.dem;
+    const auto w = sift::bench::read_checkpoint_workload(from);
+    paper = w.c.dem;
     paper.threads = 1;
     dem::Engine e(paper);
-    e.restore_state(state);
+    e.restore_state(w.state);
     scene = sift::bench::replicate(e, 1);
-    const std::string tu = c.units.si ? " s" : "";
-    what = fmt::format("the state of {} at t = {:.4g}{} (t_c = {:.4g}{}, dt = {:.4g}{}, skin {} d_s)",
-                       from, c.units.to_user(e.time(), coupling::Dim::time), tu,
-                       c.units.to_user(paper.contact_time, coupling::Dim::time), tu,
-                       c.units.to_user(paper.time_step, coupling::Dim::time), tu, paper.skin);
+    what = w.description;
   }
   const double particles = static_cast<double>(scene.position.size());
 

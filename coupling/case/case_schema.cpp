@@ -68,16 +68,7 @@ const char* si_unit(Dim dim) {
   return "";
 }
 
-std::string dim_unit(Dim dim) {
-  switch (dim) {
-    case Dim::none: return "";
-    case Dim::length:
-    case Dim::time:
-    case Dim::velocity:
-    case Dim::diffusivity: return unit_text(dim, scaled_unit(dim), si_unit(dim));
-  }
-  return "";
-}
+std::string dim_unit(Dim dim) { return unit_text(dim, scaled_unit(dim), si_unit(dim)); }
 
 // A TOML basic string.
 std::string quoted(const std::string& v) {

@@ -10,6 +10,7 @@
 #include <csignal>
 #include <filesystem>
 #include <limits>
+#include <string_view>
 
 #include "sift/coupling/case/case_reader.hpp"
 #include "sift/coupling/io/cg_output.hpp"
@@ -109,30 +110,36 @@ dem::SettleResult settle(dem::Engine& engine, const Case& c, bool quiet) {
 // The texts are compared without their `threads = N` lines (dem.threads and cg.threads; no
 // other key of format_case's output is named so); the stored text is not read as a case again,
 // which would resolve its file paths from the checkpoint's folder.
-std::string without_thread_counts(const std::string& case_text) {
+// The text without the lines (each with its newline) for which drop(line) holds.
+template <class Drop>
+std::string without_lines(const std::string& text, Drop drop) {
   std::string out;
   std::size_t at = 0;
-  while (at < case_text.size()) {
-    std::size_t end = case_text.find('\n', at);
-    end = end == std::string::npos ? case_text.size() : end + 1;
-    if (case_text.compare(at, 10, "threads = ") != 0) out.append(case_text, at, end - at);
+  while (at < text.size()) {
+    std::size_t end = text.find('\n', at);
+    end = end == std::string::npos ? text.size() : end + 1;
+    const std::string_view line(text.data() + at, end - at);
+    if (!drop(line)) out.append(line);
     at = end;
   }
   return out;
+}
+
+std::string without_thread_counts(const std::string& case_text) {
+  return without_lines(case_text,
+                       [](std::string_view line) { return line.starts_with("threads = "); });
 }
 
 // Keys that format_case writes since a later version: a checkpoint's case without the key's line
 // was made before it existed, that is with the behaviour its default keeps. Such a line of the
 // present case is dropped for the comparison when it holds the default; any other value is a
 // change. dem.lever_arm (2026-12-17): "contact" on sift's engine, "lammps" on LAMMPS (its own).
-std::string without_keys_added_since(const std::string& stored_case, std::string now,
+std::string without_keys_added_since(const std::string& stored_case, const std::string& now,
                                      const Case& c) {
+  if (stored_case.find("\nlever_arm = ") != std::string::npos) return now;
   const std::string lever =
       c.engine == DemEngine::lammps ? "lever_arm = \"lammps\"\n" : "lever_arm = \"contact\"\n";
-  if (stored_case.find("\nlever_arm = ") == std::string::npos)
-    if (const std::size_t at = now.find("\n" + lever); at != std::string::npos)
-      now.erase(at + 1, lever.size());
-  return now;
+  return without_lines(now, [&](std::string_view line) { return line == lever; });
 }
 
 void refuse_changed_case(const std::string& stored_case, const Case& c, const std::string& ckpt) {
