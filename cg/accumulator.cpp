@@ -46,6 +46,13 @@ CgAccumulator::CgAccumulator(const CgParams& params)
       tol_(1e-6 * params.sample_interval),
       next_due_(-std::numeric_limits<double>::infinity()) {
   check_params(params);
+  // The first sample is the first lattice time k * sample_interval in a window: a window that
+  // starts between two lattice times does not get an extra sample at its start (which LAMMPS's
+  // dumps, every N steps on the same lattice, would not have).
+  for (const TimeWindow& w : windows_) {
+    const double first = std::ceil(w.t0 / params.sample_interval - 1e-6) * params.sample_interval;
+    next_due_ = std::isinf(next_due_) ? first : std::min(next_due_, first);
+  }
   if (params.z_min < params.z_max) grid_ = make_grid(params, Frame{});
   for (std::size_t n = 0; n < windows_.size(); ++n) results_[n].window = windows_[n];
 }

@@ -253,12 +253,12 @@ void Engine::restore_springs(int begin, int end) {
 }
 
 template <bool Record>
-double Engine::force_phase(int t) {
+double Engine::force_phase(int t, double spring_dt) {
   const int n = static_cast<int>(p_.size());
   ForceView<Law> v{p_.x.data(),  p_.y.data(),  p_.z.data(),  p_.vx.data(), p_.vy.data(),
               p_.vz.data(), p_.wx.data(), p_.wy.data(), p_.wz.data(), p_.radius.data(),
               p_.species.data(), p_.fx.data(), p_.fy.data(), p_.fz.data(), p_.tx.data(),
-              p_.ty.data(), p_.tz.data(), box_.length, box_.width, dt_, &table_,
+              p_.ty.data(), p_.tz.data(), box_.length, box_.width, spring_dt, &table_,
               params_.lever_arm == LeverArm::lammps ? 0.0 : 1.0};
   SlotRecord rec{rec_fx_.data(), rec_fy_.data(), rec_fz_.data(), rec_on_.data()};
   SlotRecord brec{brec_fx_.data(), brec_fy_.data(), brec_fz_.data(), brec_on_.data()};
@@ -311,7 +311,7 @@ void Engine::compute_forces() {
 #pragma omp parallel num_threads(threads_) if (threads_ > 1) reduction(max : worst)
   {
     const int t = omp_get_thread_num();
-    worst = std::max(worst, force_phase<Record>(t));
+    worst = std::max(worst, force_phase<Record>(t, 0.0));
 #pragma omp barrier
     ghost_phase(t);
   }
@@ -495,7 +495,7 @@ void Engine::advance_impl(long long n) {
         if (error) break;
         restore_springs(nl_.part[t], nl_.part[t + 1]);
       }
-      overlap[t] = force_phase<Record>(t);
+      overlap[t] = force_phase<Record>(t, dt_);
       barrier.arrive_and_wait();
       if (t == 0) {
         step_ = step;

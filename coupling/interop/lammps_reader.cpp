@@ -2,7 +2,8 @@
 //   particles, `dump custom`:  ITEM: TIMESTEP / [ITEM: TIME] / ITEM: NUMBER OF ATOMS / ITEM: BOX
 //     BOUNDS (3 lines lo hi) / ITEM: ATOMS <columns>, columns found by name: id type x|xu y|yu
 //     z|zu vx vy vz radius [mass] [v_wall_fx v_wall_fy v_wall_fz: the floor wall z = 0's force
-//     on the atom, as sift's LAMMPS deck writes it], others ignored;
+//     on the atom, as sift's LAMMPS deck writes it] [fx fy fz tqx tqy tqz: the total force and
+//     torque], others ignored;
 //   contacts, `dump local`:    ITEM: TIMESTEP / ITEM: NUMBER OF ENTRIES / ITEM: BOX BOUNDS /
 //     ITEM: ENTRIES <columns>, columns by position:
 //     LAMMPS (14): patom1 patom2 dist force fx fy fz p1 p2 p3 p4 p10 p11 p12
@@ -218,8 +219,11 @@ class LammpsSource final : public FrameSource {
               y = col({"y", "yu"}, true), z = col({"z", "zu"}, true), vx = col({"vx"}, true),
               vy = col({"vy"}, true), vz = col({"vz"}, true), radius = col({"radius"}, true),
               mass = col({"mass"}, false), wfx = col({"v_wall_fx"}, false),
-              wfy = col({"v_wall_fy"}, false), wfz = col({"v_wall_fz"}, false);
+              wfy = col({"v_wall_fy"}, false), wfz = col({"v_wall_fz"}, false),
+              fx = col({"fx"}, false), fy = col({"fy"}, false), fz = col({"fz"}, false),
+              tx = col({"tqx"}, false), ty = col({"tqy"}, false), tz = col({"tqz"}, false);
     const bool wall = wfx >= 0 && wfy >= 0 && wfz >= 0;
+    const bool forces = fx >= 0 && fy >= 0 && fz >= 0 && tx >= 0 && ty >= 0 && tz >= 0;
     const int ncol = static_cast<int>(h.columns.size());
     const long header = atoms_.at().line();
     check_count(atoms_, h, "NUMBER OF ATOMS");
@@ -237,6 +241,11 @@ class LammpsSource final : public FrameSource {
       p.velocity = {v[vx], v[vy], v[vz]};
       p.radius = v[radius];
       if (mass >= 0) p.mass = v[mass];
+      if (forces) {
+        p.has_force = true;
+        p.force = {v[fx], v[fy], v[fz]};
+        p.torque = {v[tx], v[ty], v[tz]};
+      }
       p.line = atoms_.at().line();
       // The floor wall's force on this atom (fix wall/gran's per-atom contacts, summed in a
       // variable): a contact with the wall z = 0 at the middle of its overlap (DESIGN §2).
@@ -287,12 +296,14 @@ class LammpsSource final : public FrameSource {
         c.id_i = as_integer(v[6], local_.at(), "id_i");
         c.id_j = as_integer(v[7], local_.at(), "id_j");
         c.force = {v[9], v[10], v[11]};
+        c.tangential = {v[15], v[16], v[17]};
         c.has_point = true;
         c.point = {v[19], v[20], v[21]};
       } else {
         c.id_i = as_integer(v[0], local_.at(), "patom1");
         c.id_j = as_integer(v[1], local_.at(), "patom2");
-        c.force = Eigen::Vector3d(v[4], v[5], v[6]) + Eigen::Vector3d(v[7], v[8], v[9]);
+        c.tangential = {v[7], v[8], v[9]};
+        c.force = Eigen::Vector3d(v[4], v[5], v[6]) + c.tangential;
         c.branch = {v[11], v[12], v[13]};
       }
     }

@@ -129,8 +129,9 @@ std::string input_deck(const dem::DemParams& p, const dem::Scene& scene, const S
   line(fmt::format("timestep        {:.17g}", p.time_step));
   line("thermo_style    custom step atoms ke");
   line(fmt::format("thermo          {}", std::max<long long>(1, s.steps)));
+  // fx ... tqz: the closing half kick, which restore_step_forces takes out of pair/local's forces.
   line(fmt::format("dump            atoms all custom {} {} id type x y z vx vy vz radius mass "
-                   "v_wall_fx v_wall_fy v_wall_fz",
+                   "v_wall_fx v_wall_fy v_wall_fz fx fy fz tqx tqy tqz",
                    s.dump_every, s.atoms_dump));
   line("dump_modify     atoms format float %.15g");
   line("compute         P all property/local patom1 patom2 cutoff radius");
@@ -140,6 +141,15 @@ std::string input_deck(const dem::DemParams& p, const dem::Scene& scene, const S
                    s.dump_every, s.pairs_dump));
   line("dump_modify     pairs format float %.15g");
   line(fmt::format("run             {}", s.steps));
+  // LAMMPS up to late 2021 (Debian 12's 29 Sep 2021 included; lammps/lammps issue 3022) can
+  // fail in write_restart with "Neighbor history overflow" when no neighbour list was built
+  // since the atoms last moved between boxes: fix neigh/history packs contact counts of a stale
+  // atom count. A `run 0` rebuilds the list first. It changes nothing that the restart stores
+  // (positions, velocities, spins, contact histories: its setup does not advance the springs);
+  // the dumps are closed before it so that it adds no frame.
+  line("undump          atoms");
+  line("undump          pairs");
+  line("run             0 post no");
   line("write_restart   " + s.restart_out);
   return d;
 }

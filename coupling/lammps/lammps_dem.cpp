@@ -15,6 +15,7 @@
 #include "sift/coupling/io/checkpoint.hpp"
 #include "sift/coupling/lammps/lammps_deck.hpp"
 #include "sift/coupling/lammps/lammps_process.hpp"
+#include "sift/coupling/lammps/step_forces.hpp"
 #include "sift/dem/failure/overlap_watch.hpp"
 #include "sift/dem/rng.hpp"
 #include "sift/dem/scene/chute_scene.hpp"
@@ -210,7 +211,8 @@ DemRecord run_dem(const Case& c, const RunOptions& o, cg::CgAccumulator& acc,
                                                           : "no log (" + error_from_log(out) + ")",
                                           log, out));
       // The segment's frames, each once (a frame at the segment's first step is the previous
-      // segment's last one).
+      // segment's last one, but for the run's first: the starting state, sampled at t = 0 as
+      // sift's engine does).
       // Our own deck wrote these dumps: a bad one is a failed run (exit 3), not bad input.
       try {
       const auto source = interop::open_lammps(interop::Format::lammps,
@@ -219,7 +221,10 @@ DemRecord run_dem(const Case& c, const RunOptions& o, cg::CgAccumulator& acc,
       interop::RawFrame raw;
       while (source->next(raw)) {
         const auto step = static_cast<long long>(std::llround(raw.t / dt));
-        if (step <= at.step) continue;
+        const bool start = step == 0 && !s.from_restart;
+        if (step <= at.step && !start) continue;
+        // pair/local's forces are those after the closing kick; at the start no kick was made.
+        if (!start) restore_step_forces(raw, p);
         frame = interop::to_frame(raw, io, gdir);
         frame.t = static_cast<double>(step) * dt;
         const double worst = frame_overlap(frame);

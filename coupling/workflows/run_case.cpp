@@ -221,6 +221,22 @@ DemRecord run_sift_dem(const Case& c, const RunCaseOptions& o, RunFile& out, cg:
   try {
     SignalGuard signals;
     cg::Frame sample;  // reused: a warm cg::Frame allocates nothing
+    // The starting state is the sample and the frame due at t = 0 (its forces are recorded at
+    // construction), so that both sit on their lattices k * interval from k = 0, as LAMMPS's
+    // dumps do.
+    auto sample_and_store = [&](double t) {
+      if (acc.wants(t)) {
+        engine_frame(engine, sample);
+        acc.add(sample);
+      }
+      if (frame_due(t)) {
+        const cg::Frame f = engine_frame(engine, c.output.contacts);
+        write_frame(root, loop.next_frame, f, engine.angular_velocities(), c.output.contacts,
+                    c.units.length(), c.units.time(), c.units.mass());
+        ++loop.next_frame;
+      }
+    };
+    if (!o.resume) sample_and_store(engine.time());
     while (engine.time() < t_end - 0.5 * dt) {
       long long n = 1;
       while (!needs_host(engine.step_count() + n)) ++n;
@@ -241,17 +257,7 @@ DemRecord run_sift_dem(const Case& c, const RunCaseOptions& o, RunFile& out, cg:
         peak = std::max(peak, engine.peak_overlap());
         engine.reset_peak_overlap();
       }
-      if (acc.wants(t)) {
-        engine_frame(engine, sample);
-        acc.add(sample);
-      }
-      if (c.output.frames_interval > 0 &&
-          t >= loop.next_frame * c.output.frames_interval - 0.5 * dt) {
-        const cg::Frame f = engine_frame(engine, c.output.contacts);
-        write_frame(root, loop.next_frame, f, engine.angular_velocities(), c.output.contacts,
-                    c.units.length(), c.units.time(), c.units.mass());
-        ++loop.next_frame;
-      }
+      sample_and_store(t);
       if (engine.step_count() % tick == 0) {
         progress.update(c.units.to_user(t, Dim::time));
         const double since =

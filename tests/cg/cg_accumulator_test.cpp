@@ -117,6 +117,33 @@ TEST_CASE("cg accumulator: sampling on the fly equals feeding the sampled frames
   }
 }
 
+TEST_CASE("cg accumulator: windows that start between lattice times take lattice samples only",
+          "[cg]") {
+  // Windows [0.045, 0.145], ...: the samples are those at 0.05, 0.06, ... (as LAMMPS's dumps
+  // every N steps would be), not one more at 0.045, where the windows begin.
+  CgParams p = window_params();
+  p.windows = {0.045, 0.245, 0.1};
+  p.steady_t0 = 0.145;
+  p.steady_t1 = 0.345;
+  const Frame f = random_frame(25, 20, 2);
+  CgAccumulator acc(p, make_grid(p, f));
+  std::vector<double> taken;
+  for (int step = 0; step <= 400; ++step) {
+    const double t = 1e-3 * step;
+    if (!acc.wants(t)) continue;
+    Frame g = f;
+    g.t = t;
+    acc.add(g);
+    taken.push_back(t);
+  }
+  REQUIRE(!taken.empty());
+  CHECK(taken.front() == Approx(0.05));
+  for (double t : taken) CHECK(std::abs(t / 0.01 - std::round(t / 0.01)) < 1e-9);
+  const auto& r = acc.results();
+  CHECK(r[0].samples == 10);  // 0.05 ... 0.14
+  CHECK(r[1].samples == 10);  // 0.15 ... 0.24
+}
+
 TEST_CASE("cg accumulator: samples stay on the sample-interval lattice when dt does not divide it",
           "[cg]") {
   const CgParams p = window_params();

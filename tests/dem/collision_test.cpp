@@ -238,17 +238,15 @@ TEST_CASE("the lever arm of the surface velocity: DESIGN §2's contact point, or
           "[dem][contact]") {
   // A small particle spinning about y, at rest otherwise, pressed delta into (a) the floor wall
   // and (b) a fixed base particle below it, and (c) a large flowing particle spinning the other
-  // way below it: the first force evaluation has xi = v_t dt, so f_t = -(k_t dt + gamma_t) v_t
-  // with v_t = -(u_i w_i + u_j w_j) x n. u = a - delta/2 (contact point) or a (lammps; the
-  // torque keeps a - delta/2 for pairs). k_t, gamma_t by hand from t_c, r_c and the pair's mass.
+  // way below it: the forces of the starting state have no spring yet (no time has passed, so
+  // xi = 0, as in LAMMPS's setup), so f_t = -gamma_t v_t with v_t = -(u_i w_i + u_j w_j) x n.
+  // u = a - delta/2 (contact point) or a (lammps; the torque keeps a - delta/2 for pairs).
+  // gamma_t by hand from t_c, r_c and the pair's mass.
   DemParams p = collision_params();
   p.friction = 1e3;  // no sliding: the spring's force is the whole tangential force
   const double delta = 0.04, w = 2.0, wl = -1.5, a = 0.5, al = 0.75;
   const double lr = std::log(p.restitution), tc = p.contact_time;
-  auto kt_gt = [&](double m) {
-    const double kn = m * (M_PI * M_PI + lr * lr) / (tc * tc), gn = -2.0 * m * lr / tc;
-    return p.tangential_stiffness_ratio * kn * p.time_step + p.tangential_damping_ratio * gn;
-  };
+  auto gamma_t = [&](double m) { return p.tangential_damping_ratio * (-2.0 * m * lr / tc); };
   const double m_l = std::pow(p.size_ratio, 3), m_sl = m_l / (1.0 + m_l);
   for (const LeverArm lever : {LeverArm::contact_point, LeverArm::lammps}) {
     p.lever_arm = lever;
@@ -261,7 +259,7 @@ TEST_CASE("the lever arm of the surface velocity: DESIGN §2's contact point, or
       s.floor_wall = true;
       add(s, 0, Vector3d(10, 10, a - delta), Vector3d::Zero(), Vector3d(0, w, 0));
       const Engine e(p, s);
-      CHECK(e.forces()[0].x() == Approx(kt_gt(1.0) * u * w).epsilon(1e-12));
+      CHECK(e.forces()[0].x() == Approx(gamma_t(1.0) * u * w).epsilon(1e-12));
     }
     // (b) a fixed base particle below: the same, with the flowing particle's mass.
     {
@@ -269,7 +267,7 @@ TEST_CASE("the lever arm of the surface velocity: DESIGN §2's contact point, or
       add(s, 0, Vector3d(10, 10, 5 + 2 * a - delta), Vector3d::Zero(), Vector3d(0, w, 0));
       add(s, 2, Vector3d(10, 10, 5));
       const Engine e(p, s);
-      CHECK(e.forces()[0].x() == Approx(kt_gt(1.0) * u * w).epsilon(1e-12));
+      CHECK(e.forces()[0].x() == Approx(gamma_t(1.0) * u * w).epsilon(1e-12));
     }
     // (c) a large flowing particle below, spinning at wl: v_t = -(u w + ul wl) e_x, reduced mass.
     {
@@ -277,8 +275,8 @@ TEST_CASE("the lever arm of the surface velocity: DESIGN §2's contact point, or
       add(s, 0, Vector3d(10, 10, 5 + a + al - delta), Vector3d::Zero(), Vector3d(0, w, 0));
       add(s, 1, Vector3d(10, 10, 5), Vector3d::Zero(), Vector3d(0, wl, 0));
       const Engine e(p, s);
-      CHECK(e.forces()[0].x() == Approx(kt_gt(m_sl) * (u * w + ul * wl)).epsilon(1e-12));
-      CHECK(e.forces()[1].x() == Approx(-kt_gt(m_sl) * (u * w + ul * wl)).epsilon(1e-12));
+      CHECK(e.forces()[0].x() == Approx(gamma_t(m_sl) * (u * w + ul * wl)).epsilon(1e-12));
+      CHECK(e.forces()[1].x() == Approx(-gamma_t(m_sl) * (u * w + ul * wl)).epsilon(1e-12));
     }
   }
 }

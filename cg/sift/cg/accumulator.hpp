@@ -51,7 +51,8 @@ class CgAccumulator {
   CgAccumulator(const CgParams& params, const ProfileGrid& grid);
 
   // Whether a frame at time t should be sampled: it lies in a window that is still open and t has
-  // reached the next sample time k * sample_interval after the last sample (within the tolerance). The DEM loop asks this before
+  // reached the next sample time k * sample_interval (the first: the first such time in a window)
+  // after the last sample (within the tolerance). The DEM loop asks this before
   // building a Frame; offline, stored frames coarser than sample_interval are all taken.
   bool wants(double t) const;
 

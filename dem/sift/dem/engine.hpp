@@ -157,12 +157,15 @@ class Engine {
   void restore_springs(int begin, int end);  // rows [begin, end) of the new list
   void finish_lists();
   void build_lists_and_extend();
+  // The forces of the current state, outside a step (at the start, after settling): the
+  // springs are not advanced, as no time passes (LAMMPS's setup does the same).
   template <bool Record>
   void compute_forces();
   template <bool Record>
   void advance_impl(long long n);
+  // spring_dt: the time the tangential springs are advanced by (dt in a step, 0 outside one).
   template <bool Record>
-  double force_phase(int thread);
+  double force_phase(int thread, double spring_dt);
   void ghost_phase(int thread);
   void check_state(double worst_move) const;
   void check_energy();

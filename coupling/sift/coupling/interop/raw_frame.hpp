@@ -24,6 +24,10 @@ struct RawParticle {
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
   double radius = 0.0;
   double mass = -1.0;  // < 0: from the species' density and the radius
+  // The total force and torque on the particle at the frame's step, where the dump has them
+  // (LAMMPS: fx fy fz tqx tqy tqz); lammps::restore_step_forces needs them.
+  bool has_force = false;
+  Eigen::Vector3d force = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
   long line = 0;
 };
 
@@ -32,6 +36,7 @@ struct RawContact {
   long id_i = 0;
   long id_j = 0;
   Eigen::Vector3d force = Eigen::Vector3d::Zero();  // on i from j
+  Eigen::Vector3d tangential = Eigen::Vector3d::Zero();  // its tangential part, where known
   // Contact point; when absent, branch = x_i - x_j (nearest image) and overlap give it.
   bool has_point = false;
   Eigen::Vector3d point = Eigen::Vector3d::Zero();

@@ -21,7 +21,8 @@ struct ForceView {
   const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *a;
   const int* s;
   double *fx, *fy, *fz, *tx, *ty, *tz;  // extended by the ghost entries
-  double length, width, dt;
+  double length, width;
+  double dt;  // the time the tangential springs advance by: the step, or 0 outside a step
   const PairTable<typename Law::Params>* table;
   // The share of delta/2 taken off a radius for the lever arm in the surface velocity: 1 for
   // DESIGN §2's contact point, 0 for LAMMPS's full radius (LeverArm).
