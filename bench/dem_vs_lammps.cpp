@@ -109,7 +109,8 @@ int main(int argc, char** argv) {
       std::string line;
       double t = -1;
       std::smatch m;
-      while (std::getline(in, line))
+      // The first loop is the benchmark's; the deck's `run 0` before its restart file adds one.
+      while (t < 0 && std::getline(in, line))
         if (std::regex_search(line, m, loop_time)) t = std::stod(m[1]);
       if (rc != 0 || t < 0) {
         fmt::print(stderr, "dem_vs_lammps: lmp failed (status {}); see {}\n", rc, log);

@@ -144,9 +144,9 @@ std::string input_deck(const dem::DemParams& p, const dem::Scene& scene, const S
   // LAMMPS up to late 2021 (Debian 12's 29 Sep 2021 included; lammps/lammps issue 3022) can
   // fail in write_restart with "Neighbor history overflow" when no neighbour list was built
   // since the atoms last moved between boxes: fix neigh/history packs contact counts of a stale
-  // atom count. A `run 0` rebuilds the list first. It changes nothing that the restart stores
-  // (positions, velocities, spins, contact histories: its setup does not advance the springs);
-  // the dumps are closed before it so that it adds no frame.
+  // atom count. A `run 0` rebuilds the list first. Its setup advances no spring; it does re-cut
+  // the springs of contacts over their Coulomb bound with the full-step velocities, as the next
+  // segment's setup would anyway. The dumps are closed before it so that it adds no frame.
   line("undump          atoms");
   line("undump          pairs");
   line("run             0 post no");

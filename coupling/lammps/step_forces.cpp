@@ -55,6 +55,11 @@ void restore_step_forces(interop::RawFrame& frame, const dem::DemParams& p) {
         m_ij, p.contact_time, p.restitution, p.friction, p.tangential_stiffness_ratio,
         p.tangential_damping_ratio);
     const double r = c.branch.norm();
+    if (!(r > 0))
+      throw ConfigError(frame.contact_file, static_cast<int>(c.line), "", "",
+                        "contact " + std::to_string(c.id_i) + "-" + std::to_string(c.id_j) +
+                            " has no separation vector",
+                        "LAMMPS's pair/local columns p10-p12 (x_I - x_J)");
     const Eigen::Vector3d n = c.branch / r;  // from j to i
     // Each atom's share of the closing half kick's change of the relative normal velocity and
     // of the relative surface velocity at the contact (i's minus j's).
@@ -82,14 +87,20 @@ void restore_step_forces(interop::RawFrame& frame, const dem::DemParams& p) {
     const Eigen::Vector3d g = law.gt * (dt_i + s * dt_j);
     const Eigen::Vector3d& ft_dumped = c.tangential;
     const double ft_len = ft_dumped.norm();
+    const double bound = law.mu * std::abs(fn);  // the step's Coulomb bound
     Eigen::Vector3d ft = ft_dumped + g;
-    if (ft_len > 0 && ft_len >= law.mu * std::abs(dumped) * (1 - 1e-9)) {
-      // On the dumped bound: T = lambda e, with |lambda e + g| = mu |F_n| of the step.
-      const Eigen::Vector3d e = ft_dumped / ft_len;
-      const double bound = law.mu * std::abs(fn);
-      const double eg = e.dot(g), disc = eg * eg - g.squaredNorm() + bound * bound;
-      const double lambda = disc >= 0 ? -eg + std::sqrt(disc) : ft_len;
-      ft = std::max(lambda, ft_len) * e + g;
+    if (ft_len >= law.mu * std::abs(dumped) * (1 - 1e-9)) {
+      // On the dumped bound: T = lambda e, with |lambda e + g| = mu |F_n| of the step. A bound
+      // of zero (mu = 0, or no normal force) leaves no tangential force in the step either.
+      if (!(ft_len > 0) || !(bound > 0)) {
+        ft.setZero();
+      } else {
+        const Eigen::Vector3d e = ft_dumped / ft_len;
+        const double eg = e.dot(g), disc = eg * eg - g.squaredNorm() + bound * bound;
+        const double lambda = disc >= 0 ? -eg + std::sqrt(disc) : ft_len;
+        ft = std::max(lambda, ft_len) * e + g;
+        if (ft.norm() > bound) ft *= bound / ft.norm();  // round-off in disc
+      }
     }
     c.tangential = ft;
     c.force = fn * n + ft;

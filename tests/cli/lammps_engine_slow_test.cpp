@@ -84,7 +84,7 @@ std::pair<std::vector<Body>, std::vector<Body>> run_on_both(const sift::dem::Dem
   std::string line;
   while (std::getline(dump, line) && line.rfind("ITEM: ATOMS", 0) != 0) {
   }
-  std::vector<Body> b(a.size());
+  std::vector<Body> b(a.size());  // ids 1..n_flow: a scene lists its flowing particles first
   for (std::size_t i = 0; i < a.size(); ++i) {
     long id;
     dump >> id;
@@ -234,14 +234,14 @@ TEST_CASE("lammps engine: with LAMMPS's lever arm, sift's engine moves the parti
   SECTION("a chute of 1300 particles set off from rest: neighbour lists, walls, base, periodic "
           "images") {
     // From rest, so that both start from the same forces (no spring has history yet). The
-    // difference then grows from round-off as chaos does, about 60x per 2 t_c (docs/engines.md);
-    // a difference in the law or the lists would show at once, far above it.
-    sift::dem::DemParams p;  // the quick chute's defaults: t_c = 0.005, dt = t_c/50
+    // difference then grows from round-off as chaos does, 50-100x per 1000 steps
+    // (docs/engines.md); a difference in the law or the lists would show at once, far above it.
+    sift::dem::DemParams p;  // the defaults: 1296 particles, t_c = 0.005, dt = t_c/50
     auto scene = flowing_chute(p, 8.0);
     for (auto& v : scene.velocity) v.setZero();
     for (auto& v : scene.omega) v.setZero();
     p.lever_arm = LeverArm::lammps;
-    const auto [a, b] = run_on_both(p, scene, 1000, dir);  // 2 t_c, about 30 list rebuilds
+    const auto [a, b] = run_on_both(p, scene, 1000, dir);  // 20 t_c, about 30 list rebuilds
     const double d = largest_difference(a, b, scene.length, scene.width);
     INFO("largest difference after 1000 steps: " << d);
     CHECK(d < 1e-7);
@@ -289,7 +289,7 @@ TEST_CASE("lammps engine: the contact forces taken from LAMMPS's dumps are those
     sift::coupling::lammps::restore_step_forces(raw, p);
     REQUIRE(raw.contacts.size() == step.size());
     double err = 0, err_dumped = 0, sum = 0;
-    int off = 0;
+    int off = 0, sliding = 0;
     for (std::size_t k = 0; k < raw.contacts.size(); ++k) {
       const auto& c = raw.contacts[k];
       int i = static_cast<int>(c.id_i) - 1, j = c.id_j < 0 ? -1 : static_cast<int>(c.id_j) - 1;
@@ -297,13 +297,17 @@ TEST_CASE("lammps engine: the contact forces taken from LAMMPS's dumps are those
       if (j >= 0 && j < i) std::swap(i, j), f = -f, fd = -fd;
       const auto it = step.find({i, j});
       REQUIRE(it != step.end());
+      const double fn_d = (dumped.contacts[k].force - dumped.contacts[k].tangential).norm();
+      sliding += c.id_j >= 0 && dumped.contacts[k].tangential.norm() >= 0.999999 * p.friction * fn_d;
       err += (f - it->second).norm();
       err_dumped += (fd - it->second).norm();
       sum += it->second.norm();
       off += (f - it->second).norm() > 1e-7 * typical;
     }
-    INFO(ranks << " rank(s), " << step.size() << " contacts: summed force error " << err / sum
+    INFO(ranks << " rank(s), " << step.size() << " contacts (" << sliding
+               << " pairs sliding in the dump): summed force error " << err / sum
                << " (dumped: " << err_dumped / sum << "), " << off << " contacts off");
+    CHECK(sliding > 10);  // the Coulomb branch is exercised
     CHECK(err_dumped / sum > 1e-3);  // the dumped forces are not the step's (measured 2.2e-3)
     CHECK(err / sum < 1e-5);         // the restored ones are (measured 5.8e-7)
     // Off: a contact that slides in the dump but not in the step, where the spring's length is

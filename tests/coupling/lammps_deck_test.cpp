@@ -106,7 +106,11 @@ TEST_CASE("lammps deck: the input names every type pair, the frozen base and one
                            "fix             freeze base freeze", "floor_small small wall/gran",
                            "floor_large large wall/gran", "read_data       scene.data",
                            "run             1000", "write_restart   state.a.restart",
-                           "v_wall_fx v_wall_fy v_wall_fz", "exclude type 3 3"}) {
+                           "v_wall_fx v_wall_fy v_wall_fz", "exclude type 3 3",
+                           // the closing half kick, for restore_step_forces
+                           "v_wall_fz fx fy fz tqx tqy tqz",
+                           // LAMMPS issue 3022: a list rebuilt before the restart file
+                           "undump          pairs\nrun             0 post no\nwrite_restart"}) {
     INFO(want);
     CHECK(deck.find(want) != std::string::npos);
   }

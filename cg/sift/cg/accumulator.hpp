@@ -53,7 +53,8 @@ class CgAccumulator {
   // Whether a frame at time t should be sampled: it lies in a window that is still open and t has
   // reached the next sample time k * sample_interval (the first: the first such time in a window)
   // after the last sample (within the tolerance). The DEM loop asks this before
-  // building a Frame; offline, stored frames coarser than sample_interval are all taken.
+  // building a Frame; offline, stored frames coarser than sample_interval are all taken once a
+  // window has reached its first lattice time (a frame before it is not).
   bool wants(double t) const;
 
   // Take one sample (no interval check; frames outside every window are ignored). Windows that

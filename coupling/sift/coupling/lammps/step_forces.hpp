@@ -29,9 +29,10 @@
 namespace sift::coupling::lammps {
 
 // Rewrites each particle-particle contact force of a frame of sift's deck (atom types 1 small,
-// 2 large, 3 base, frozen) as the step's. Needs every atom's force and torque (the deck dumps
-// fx fy fz tqx tqy tqz) and mass; the floor wall's forces (fix wall/gran's, of the step) are left
-// as they are. Throws ConfigError naming the dump's line if the frame lacks them.
+// 2 large, 3 base, frozen; Format::lammps, whose contacts carry x_I - x_J and the tangential
+// part) as the step's. Needs every atom's force and torque (the deck dumps fx fy fz tqx tqy tqz)
+// and mass; the floor wall's forces (fix wall/gran's, of the step) are left as they are. Throws
+// ConfigError naming the dump's line if the frame lacks them.
 void restore_step_forces(interop::RawFrame& frame, const dem::DemParams& p);
 
 }  // namespace sift::coupling::lammps
