@@ -201,7 +201,11 @@ std::string markdown(const Verdict& v, const std::string& name_a, const std::str
                    "histories at rms z ≤ {} over the points inside the flow, both bounds widened "
                    "to Student's t when the errors come from few seeds (N ≥ 2 on both sides). "
                    "Fit residuals (q_com, q_pde_fit) are judged from the seed spread only "
-                   "(N ≥ 2); a quantity measured on one side only is reported, not judged.\n\n"
+                   "(N ≥ 2); a quantity measured on one side only is reported, not judged. "
+                   "With one seed a side the errors are one run's block errors, which "
+                   "understate how far a realisation's means wander (on the paper's soft scene "
+                   "the 10-s mean velocity of realisations on one base spreads 4 times "
+                   "its block error; docs/engines.md): use --seeds 3 or more.\n\n"
                    "Verdict: **{}**\n",
                    scalar_z_max, profile_rms_z_max, v.agree ? "agree" : "disagree");
   return s;
