@@ -2,12 +2,14 @@
 // OpenMP threads, on the paper scene (6481 flowing particles on an 83.3 x 5 base) and on a 4x
 // longer copy of it (linear scaling), with contact recording off and on.
 //
-//   dem_throughput [--quick] [--from RUN.ckpt.h5 [--only-from]]
+//   dem_throughput [--quick] [--from RUN.ckpt.h5 [--only-from [--threads N]]]
 //
 // --from adds the real workload: the state of a `sift run` checkpoint (a flow as it is at that
 // point of the run, with its own case's parameters, springs and reference flow), so that bench
 // and run can be compared on the same scene. --only-from measures that workload alone (no
-// settling, no synthetic rows, no table for docs/performance.md).
+// settling, no synthetic rows, no table for docs/performance.md), on 1 and 2 threads or, with
+// --threads, on N only: `perf stat -e cycles:u` of one row compares two builds in cycles,
+// which this machine's changing clock and neighbours disturb far less than wall time.
 //
 // Prints `dem_throughput scene=... threads=... particles=... steps=... median_s=...
 // particle_steps_per_s=...` per measurement and writes the table into docs/performance.md.
@@ -19,6 +21,7 @@
 #include "sift/coupling/io/checkpoint.hpp"
 #include "sift/dem/engine.hpp"
 
+#include <cstdlib>
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -95,11 +98,23 @@ int main(int argc, char** argv) {
   sift::bench::take_write_docs_flag(argc, argv);
   const std::string from = sift::bench::take_value_option(argc, argv, "--from");
   const bool only_from = sift::bench::take_flag(argc, argv, "--only-from");
-  const bool quick =
-      sift::bench::quick_flag(argc, argv, "dem_throughput", " [--from RUN.ckpt.h5 [--only-from]]");
+  const std::string threads_option = sift::bench::take_value_option(argc, argv, "--threads");
+  const bool quick = sift::bench::quick_flag(argc, argv, "dem_throughput",
+                                             " [--from RUN.ckpt.h5 [--only-from [--threads N]]]");
   if (only_from && from.empty()) {
     fmt::print(stderr, "dem_throughput: --only-from needs --from RUN.ckpt.h5\n");
     return 2;
+  }
+  // --threads N: the checkpoint's workload on N threads only (for perf stat of one row).
+  std::vector<int> from_threads{1, 2};
+  if (!threads_option.empty()) {
+    const int t = std::atoi(threads_option.c_str());
+    if (!only_from || t < 1) {
+      fmt::print(stderr, "dem_throughput: --threads N (N >= 1) needs --only-from, got '{}'\n",
+                 threads_option);
+      return 2;
+    }
+    from_threads = {t};
   }
   const long long steps = quick ? 400 : 2000;
   const int runs = quick ? 3 : 7;
@@ -109,7 +124,7 @@ int main(int argc, char** argv) {
   if (!from.empty()) {
     const auto w = sift::bench::read_checkpoint_workload(from);
     from_note = " run_flow is " + w.description + ".";
-    for (int threads : {1, 2})
+    for (int threads : from_threads)
       rows.push_back(checkpoint_row("run_flow", w.c.dem, w.state, threads, steps));
   }
   if (only_from) {

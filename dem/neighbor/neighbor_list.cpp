@@ -1,9 +1,11 @@
 #include "sift/dem/neighbor/neighbor_list.hpp"
 
+#include "sift/dem/force/touching_batch.hpp"  // squared_distance
 #include "sift/dem/particles.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -55,6 +57,8 @@ void NeighborBuilder::prepare(const Particles& p, const double* xr, const double
   const int nf = p.n_flow, n = static_cast<int>(p.size());
   grid_ = grid_for(p, zr, box, 2.0 * max_radius(p) + skin);
   bin(grid_, xr, yr, zr, 0, nf, fstart_, fmem_);
+  sorted_ = true;
+  for (int m = 0; m < nf && sorted_; ++m) sorted_ = fmem_[m] == m;
   bin(grid_, xr, yr, zr, nf, n, bstart_, bmem_);
   range_.resize(std::max(1, ranges));
   const int nr = static_cast<int>(range_.size());
@@ -62,6 +66,38 @@ void NeighborBuilder::prepare(const Particles& p, const double* xr, const double
     range_[r].first = static_cast<int>(static_cast<long long>(nf) * r / nr);
     range_[r].last = static_cast<int>(static_cast<long long>(nf) * (r + 1) / nr);
   }
+}
+
+// Within-skin tests of row i against the candidates m in [m0, m1) (contiguous indices, so
+// contiguous loads: the loop vectorises without gathers), then a branch-free compaction of
+// the hits into cand from position n. Returns the new count. The flags are 8 bytes wide so
+// that a vector holds 8 tests (with byte flags GCC picks 64 lanes, longer than any run, and
+// the run then goes scalar), and the tests run to a multiple of 8 where the arrays allow:
+// GCC 12 has no masked tail, and a run is only about 10 long.
+int NeighborBuilder::near_run(int i, int m0, int m1, std::vector<std::int64_t>& hit,
+                              std::vector<int>& cand, int n) const {
+  const double *__restrict xr = xr_, *__restrict yr = yr_, *__restrict zr = zr_;
+  const double* __restrict rad = p_->radius.data();
+  const double xi = xr[i], yi = yr[i], zi = zr[i], ai = rad[i] + skin_;
+  const double L = box_.length, W = box_.width;
+  const int len = m1 - m0, padded = (len + 7) & ~7;
+  const int tested = m0 + padded <= static_cast<int>(p_->size()) ? padded : len;
+  if (static_cast<int>(hit.size()) < tested) hit.resize(2 * tested);
+  std::int64_t* __restrict ok = hit.data();
+#pragma omp simd
+  for (int q = 0; q < tested; ++q) {
+    const int m = m0 + q;
+    const double s = ai + rad[m];
+    ok[q] = squared_distance(Box::nearest(xi - xr[m], L), Box::nearest(yi - yr[m], W),
+                             zi - zr[m]) < s * s;
+  }
+  if (static_cast<int>(cand.size()) < n + len) cand.resize(2 * (n + len));
+  int* __restrict out = cand.data();
+  for (int q = 0; q < len; ++q) {
+    out[n] = m0 + q;
+    n += static_cast<int>(ok[q]);
+  }
+  return n;
 }
 
 void NeighborBuilder::rows(int r) {
@@ -76,42 +112,58 @@ void NeighborBuilder::rows(int r) {
   out.j.clear();
   out.base_j.clear();
   out.overflow = -1;
-  std::vector<int> cand;
+  std::vector<int> cand(4 * max_row);
   for (int i = out.first; i < out.last; ++i) {
     const double xi = xr[i], yi = yr[i], zi = zr[i], ai = p.radius[i];
     const int c = g.cell(xi, yi, zi);
     const int ix = c % g.nx, iy = (c / g.nx) % g.ny, iz = c / (g.nx * g.ny);
-    int ax[3], ay[3];
+    int ax[3] = {0, 0, 0}, ay[3];
     const int mx = CellGrid::adjacent(ix, g.nx, ax), my = CellGrid::adjacent(iy, g.ny, ay);
+    int runs[3] = {ax[0], ax[1], ax[2]};  // element-wise: a memcpy here stalled the reload
+    // Ascending, so that adjacent cells merge into runs (at most three: a sorting network).
+    if (mx > 1 && runs[0] > runs[1]) std::swap(runs[0], runs[1]);
+    if (mx > 2 && runs[1] > runs[2]) std::swap(runs[1], runs[2]);
+    if (mx > 1 && runs[0] > runs[1]) std::swap(runs[0], runs[1]);
     auto near = [&](int k) {
-      const double dx = box.nearest_x(xi - xr[k]), dy = box.nearest_y(yi - yr[k]);
-      const double dz = zi - zr[k];
       const double s = ai + p.radius[k] + skin;
-      return dx * dx + dy * dy + dz * dz < s * s;
+      return squared_distance(box.nearest_x(xi - xr[k]), box.nearest_y(yi - yr[k]), zi - zr[k]) <
+             s * s;
     };
-    // Partners in cell order, each cell's members in index order: deterministic.
-    cand.clear();
+    int n = 0;
     const std::size_t base_before = out.base_j.size();
     for (int kz = std::max(0, iz - 1); kz <= std::min(g.nz - 1, iz + 1); ++kz)
-      for (int a = 0; a < my; ++a)
-        for (int b = 0; b < mx; ++b) {
-          const int cc = (kz * g.ny + ay[a]) * g.nx + ax[b];
-          // A cell's members are in ascending index order, and the half list wants j > i only:
-          // skip to the first member above i (with the particles sorted by cell, a cell is
-          // mostly all below or all above i, so half the distance tests are never made).
-          const int* first = fmem_.data() + fstart_[cc];
-          const int* last = fmem_.data() + fstart_[cc + 1];
-          if (first != last && last[-1] > i)
-            for (const int* m = first[0] > i ? first : std::upper_bound(first, last, i); m < last;
-                 ++m)
-              if (near(*m)) cand.push_back(*m);
-          for (int m = bstart_[cc]; m < bstart_[cc + 1]; ++m)
-            if (near(bmem_[m])) out.base_j.push_back(bmem_[m]);
+      for (int a = 0; a < my; ++a) {
+        const int rowc = (kz * g.ny + ay[a]) * g.nx;
+        // The flowing particles are sorted by cell (Engine::rebuild_begin), so a cell's members
+        // are the indices [fstart_[c], fstart_[c + 1]) and x-adjacent cells are one run; the
+        // half list wants j > i only, so a run starts above i (with the particles sorted by
+        // cell, half the distance tests are never made).
+        for (int b = 0; b < mx;) {
+          int e = b + 1;
+          while (e < mx && runs[e] == runs[e - 1] + 1) ++e;
+          const int c0 = rowc + runs[b], c1 = rowc + runs[e - 1];
+          if (sorted_) {
+            const int m0 = std::max(fstart_[c0], i + 1), m1 = fstart_[c1 + 1];
+            if (m0 < m1) n = near_run(i, m0, m1, out.hit, cand, n);
+          } else {
+            for (int cc = c0; cc <= c1; ++cc)
+              for (int m = fstart_[cc]; m < fstart_[cc + 1]; ++m)
+                if (fmem_[m] > i && near(fmem_[m])) {
+                  if (static_cast<int>(cand.size()) <= n) cand.resize(2 * n + 1);
+                  cand[n++] = fmem_[m];
+                }
+          }
+          b = e;
         }
+        // Base partners in the cells' adjacency order (the order of their force sums).
+        for (int b = 0; b < mx; ++b)
+          for (int m = bstart_[rowc + ax[b]]; m < bstart_[rowc + ax[b] + 1]; ++m)
+            if (near(bmem_[m])) out.base_j.push_back(bmem_[m]);
+      }
     // Ascending partner index: the partner's data is then read in memory order.
-    std::sort(cand.begin(), cand.end());
-    out.j.insert(out.j.end(), cand.begin(), cand.end());
-    out.row_len.push_back(static_cast<int>(cand.size()));
+    std::sort(cand.begin(), cand.begin() + n);
+    out.j.insert(out.j.end(), cand.begin(), cand.begin() + n);
+    out.row_len.push_back(n);
     out.base_len.push_back(static_cast<int>(out.base_j.size() - base_before));
     if (out.overflow < 0 && (out.row_len.back() > max_row || out.base_len.back() > max_row))
       out.overflow = i;

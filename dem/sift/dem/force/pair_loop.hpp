@@ -8,6 +8,7 @@
 // parameter.
 #include "sift/dem/contact/contact_geometry.hpp"
 #include "sift/dem/contact/pair_table.hpp"
+#include "sift/dem/force/touching_batch.hpp"
 #include "sift/dem/neighbor/neighbor_list.hpp"
 
 #include <algorithm>
@@ -42,7 +43,7 @@ struct SlotRecord {
 //
 // Contacts are processed in batches in three passes: (1) a branch-free sweep of the listed
 // partners picks the touching ones (about half, at random: a branch there would mispredict) and
-// resets the springs of the others; (2) the law runs over the batch as one SIMD loop on
+// resets the springs of the others (force/touching_batch.hpp); (2) the law runs over the batch as one SIMD loop on
 // contiguous arrays (gathers only, no stores through indices); (3) a scalar pass stores the
 // springs and adds forces and torques to both particles. The order of every sum is fixed.
 template <class Law, bool Record, bool Reaction>
@@ -69,10 +70,19 @@ double contact_rows(const ForceView<Law>& v, int begin, int end, const int* row,
   const typename Law::Params* __restrict params = v.table->data();
   const double L = v.length, W = v.width, dt = v.dt, vlo = 0.5 * v.velocity_lever_overlap;
 
-  constexpr int batch = 256;
-  alignas(64) int ci[batch], cj[batch], ck[batch], cp[batch];
-  alignas(64) double cdx[batch], cdy[batch], cdz[batch], cr2[batch];
-  alignas(64) double sx[batch], sy[batch], sz[batch];
+  const TouchingInputs in{x, y, z, a, s, L, W};
+  ContactBatch b;
+  const int* __restrict ci = b.i;
+  const int* __restrict cj = b.j;
+  const int* __restrict ck = b.k;
+  const int* __restrict cp = b.type;
+  const double* __restrict cdx = b.dx;
+  const double* __restrict cdy = b.dy;
+  const double* __restrict cdz = b.dz;
+  double* __restrict sx = b.sx;
+  double* __restrict sy = b.sy;
+  double* __restrict sz = b.sz;
+  constexpr int batch = ContactBatch::capacity;
   alignas(64) double ofx[batch], ofy[batch], ofz[batch], omx[batch], omy[batch], omz[batch],
       oli[batch], olj[batch];
   double worst = -std::numeric_limits<double>::infinity();
@@ -80,36 +90,17 @@ double contact_rows(const ForceView<Law>& v, int begin, int end, const int* row,
   int i = begin;
   while (i < end) {
     // Pass 1: fill the batch with the touching contacts of whole rows.
-    int n = 0;
-    for (; i < end && n + max_row <= batch; ++i) {
-      const double xi = x[i], yi = y[i], zi = z[i], ai = a[i];
-      const int si = s[i] * n_species;
-      for (int k = row[i]; k < row[i + 1]; ++k) {
-        const int j = pj[k];
-        const double dx = Box::nearest(xi - x[j], L), dy = Box::nearest(yi - y[j], W);
-        const double dz = zi - z[j];
-        const double r2 = dx * dx + dy * dy + dz * dz;
-        const double sum = ai + a[j];
-        const bool touch = r2 < sum * sum;
-        const double keep = touch ? 1.0 : 0.0;
-        const double hx = xi_x[k] * keep, hy = xi_y[k] * keep, hz = xi_z[k] * keep;
-        xi_x[k] = hx;
-        xi_y[k] = hy;
-        xi_z[k] = hz;
-        if constexpr (Record) rec.on[k] = touch;
-        ci[n] = i, cj[n] = j, ck[n] = k, cp[n] = si + s[j];
-        cdx[n] = dx, cdy[n] = dy, cdz[n] = dz, cr2[n] = r2;
-        sx[n] = hx, sy[n] = hy, sz[n] = hz;
-        n += touch;
-      }
-    }
+    b.n = 0;
+    for (; i < end && b.n + max_row <= batch; ++i)
+      append_touching(in, i, row[i], row[i + 1], pj, xi_x, xi_y, xi_z, Record ? rec.on : nullptr, b);
+    const int n = b.n;
 
     // Pass 2: the law over the batch.
 #pragma omp simd reduction(max : worst)
     for (int q = 0; q < n; ++q) {
       const int pi = ci[q], j = cj[q];
       const double ai = a[pi], aj = a[j];
-      const double r = std::sqrt(cr2[q]), inv = 1.0 / r;
+      const double r = std::sqrt(squared_distance(cdx[q], cdy[q], cdz[q])), inv = 1.0 / r;
       const double nx = cdx[q] * inv, ny = cdy[q] * inv, nz = cdz[q] * inv;
       const double delta = ai + aj - r;
       const double li = ai - 0.5 * delta, lj = aj - 0.5 * delta;  // torque

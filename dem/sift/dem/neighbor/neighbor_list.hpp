@@ -15,6 +15,7 @@
 #include "sift/dem/box.hpp"
 #include "sift/dem/neighbor/cell_grid.hpp"
 
+#include <cstdint>
 #include <vector>
 
 namespace sift::dem {
@@ -73,6 +74,7 @@ class NeighborBuilder {
  private:
   struct Range {
     std::vector<int> row_len, base_len, j, base_j;
+    std::vector<std::int64_t> hit;  // scratch of the distance tests
     int first = 0, last = 0;
     int overflow = -1;  // the first row longer than max_row, or -1
   };
@@ -80,8 +82,12 @@ class NeighborBuilder {
   const double *xr_ = nullptr, *yr_ = nullptr, *zr_ = nullptr;
   Box box_;
   double skin_ = 0.0;
+  int near_run(int i, int m0, int m1, std::vector<std::int64_t>& hit, std::vector<int>& cand,
+               int n) const;
+
   CellGrid grid_;
   std::vector<int> fstart_, fmem_, bstart_, bmem_;
+  bool sorted_ = false;  // fmem_ is the identity: flowing particles are in cell order
   std::vector<Range> range_;
 };
 
