@@ -43,6 +43,7 @@ struct Row {
   std::unique_ptr<Engine> engine;
   std::vector<double> times;
   double median_s = 0, rate = 0;
+  long long steps0 = 0, rebuilds0 = 0;  // the engine's counters when the timed runs began
 };
 
 // A row from a checkpoint's state: the case's parameters, the flow exactly as stored.
@@ -69,6 +70,10 @@ Row make_row(const std::string& name, const DemParams& params, const Scene& scen
 
 // One timed run of every row per round, so that a noisy neighbour slows all rows alike.
 void measure(std::vector<Row>& rows, int runs) {
+  for (auto& row : rows) {
+    row.steps0 = row.engine->step_count();
+    row.rebuilds0 = row.engine->rebuild_count();
+  }
   for (int r = 0; r < runs; ++r)
     for (auto& row : rows) {
       const auto t0 = std::chrono::steady_clock::now();
@@ -86,7 +91,8 @@ void measure(std::vector<Row>& rows, int runs) {
                "particle_steps_per_s={:.4g} rebuild_interval={:.1f} load={}\n",
                row.scene, row.threads, row.record ? "on" : "off", e.n_particles(), row.steps,
                row.median_s, row.rate,
-               double(e.step_count()) / std::max<long long>(1, e.rebuild_count()),
+               double(e.step_count() - row.steps0) /
+                   std::max<long long>(1, e.rebuild_count() - row.rebuilds0),
                sift::bench::load_average());
   }
   std::fflush(stdout);

@@ -115,15 +115,11 @@ void NeighborBuilder::rows(int r) {
   std::vector<int> cand(4 * max_row);
   for (int i = out.first; i < out.last; ++i) {
     const double xi = xr[i], yi = yr[i], zi = zr[i], ai = p.radius[i];
-    const int c = g.cell(xi, yi, zi);
-    const int ix = c % g.nx, iy = (c / g.nx) % g.ny, iz = c / (g.nx * g.ny);
-    int ax[3] = {0, 0, 0}, ay[3];
+    int ix, iy, iz;
+    g.coords(g.cell(xi, yi, zi), ix, iy, iz);
+    int ax[3], ay[3];
     const int mx = CellGrid::adjacent(ix, g.nx, ax), my = CellGrid::adjacent(iy, g.ny, ay);
-    int runs[3] = {ax[0], ax[1], ax[2]};  // element-wise: a memcpy here stalled the reload
-    // Ascending, so that adjacent cells merge into runs (at most three: a sorting network).
-    if (mx > 1 && runs[0] > runs[1]) std::swap(runs[0], runs[1]);
-    if (mx > 2 && runs[1] > runs[2]) std::swap(runs[1], runs[2]);
-    if (mx > 1 && runs[0] > runs[1]) std::swap(runs[0], runs[1]);
+    const int z0 = std::max(0, iz - 1), z1 = std::min(g.nz - 1, iz + 1);
     auto near = [&](int k) {
       const double s = ai + p.radius[k] + skin;
       return squared_distance(box.nearest_x(xi - xr[k]), box.nearest_y(yi - yr[k]), zi - zr[k]) <
@@ -131,34 +127,27 @@ void NeighborBuilder::rows(int r) {
     };
     int n = 0;
     const std::size_t base_before = out.base_j.size();
-    for (int kz = std::max(0, iz - 1); kz <= std::min(g.nz - 1, iz + 1); ++kz)
-      for (int a = 0; a < my; ++a) {
-        const int rowc = (kz * g.ny + ay[a]) * g.nx;
-        // The flowing particles are sorted by cell (Engine::rebuild_begin), so a cell's members
-        // are the indices [fstart_[c], fstart_[c + 1]) and x-adjacent cells are one run; the
-        // half list wants j > i only, so a run starts above i (with the particles sorted by
-        // cell, half the distance tests are never made).
-        for (int b = 0; b < mx;) {
-          int e = b + 1;
-          while (e < mx && runs[e] == runs[e - 1] + 1) ++e;
-          const int c0 = rowc + runs[b], c1 = rowc + runs[e - 1];
-          if (sorted_) {
-            const int m0 = std::max(fstart_[c0], i + 1), m1 = fstart_[c1 + 1];
-            if (m0 < m1) n = near_run(i, m0, m1, out.hit, cand, n);
-          } else {
-            for (int cc = c0; cc <= c1; ++cc)
-              for (int m = fstart_[cc]; m < fstart_[cc + 1]; ++m)
-                if (fmem_[m] > i && near(fmem_[m])) {
-                  if (static_cast<int>(cand.size()) <= n) cand.resize(2 * n + 1);
-                  cand[n++] = fmem_[m];
-                }
-          }
-          b = e;
+    for (int a = 0; a < mx; ++a)
+      for (int b = 0; b < my; ++b) {
+        // The cells z0..z1 of this column are one index range (z fastest), and the flowing
+        // particles are sorted by cell (Engine::rebuild_begin), so their members are the
+        // indices [fstart_[c0], fstart_[c1 + 1]): one run. The half list wants j > i only, so a
+        // run starts above i (with the particles sorted by cell, the columns below i's are
+        // skipped whole: half the distance tests are never made).
+        const int c0 = g.index(ax[a], ay[b], z0), c1 = g.index(ax[a], ay[b], z1);
+        if (sorted_) {
+          const int m0 = std::max(fstart_[c0], i + 1), m1 = fstart_[c1 + 1];
+          if (m0 < m1) n = near_run(i, m0, m1, out.hit, cand, n);
+        } else {
+          for (int m = fstart_[c0]; m < fstart_[c1 + 1]; ++m)
+            if (fmem_[m] > i && near(fmem_[m])) {
+              if (static_cast<int>(cand.size()) <= n) cand.resize(2 * n + 1);
+              cand[n++] = fmem_[m];
+            }
         }
-        // Base partners in the cells' adjacency order (the order of their force sums).
-        for (int b = 0; b < mx; ++b)
-          for (int m = bstart_[rowc + ax[b]]; m < bstart_[rowc + ax[b] + 1]; ++m)
-            if (near(bmem_[m])) out.base_j.push_back(bmem_[m]);
+        // Base partners in this fixed cell order (the order of their force sums).
+        for (int m = bstart_[c0]; m < bstart_[c1 + 1]; ++m)
+          if (near(bmem_[m])) out.base_j.push_back(bmem_[m]);
       }
     // Ascending partner index: the partner's data is then read in memory order.
     std::sort(cand.begin(), cand.begin() + n);

@@ -47,7 +47,7 @@ struct Profile {
   }
 };
 
-// One realisation: two steady windows after t = 150, the second profiled.
+// One realisation: two steady windows after t = 200, the second profiled.
 struct SilbertRun {
   std::vector<double> u_windows;
   double bulk = 0, h = 0, alpha = 0;
@@ -59,7 +59,9 @@ SilbertRun run_silbert(std::uint64_t seed) {
   // As cheap as the physics allows: a 10 x 5 periodic base (Silbert used 20 x 10; the flow is
   // uniform in x and y, so the box only needs to hold the contact network), 20 d deep at
   // phi ~ 0.58, and dt = t_c/10 (the largest step the engine accepts; the Bagnold rheology does
-  // not depend on resolving the collision finer). Steady flow takes t ~ 150 to develop.
+  // not depend on resolving the collision finer). Steady flow takes t ~ 150-200 to develop: one
+  // realisation (seed 4 after the cell order changed, 2026-12-17) still accelerated by 5%
+  // between t = 150-170 and 170-190, and was steady to 0.2% from t = 200.
   p.n_small = 1108;
   p.n_large = 0;
   p.size_ratio = 1.0;
@@ -86,7 +88,7 @@ SilbertRun run_silbert(std::uint64_t seed) {
     return s / n;
   };
 
-  const double t_settle = 150.0, t_window = 20.0, sample = 0.5;
+  const double t_settle = 200.0, t_window = 20.0, sample = 0.5;
   const long long steps_per_sample = std::llround(sample / p.time_step);
   e.advance(std::llround(t_settle / p.time_step));
   // Two consecutive windows: the flow is steady if the mean velocity changes little.

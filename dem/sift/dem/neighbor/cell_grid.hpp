@@ -24,12 +24,22 @@ struct CellGrid {
     return g;
   }
   int size() const { return nx * ny * nz; }
+  // Cell order: z fastest, x slowest. Particles are sorted by cell and threads own contiguous
+  // index ranges, so the ranges are slabs across the chute's long axis: two threads meet at two
+  // small y-z planes (the split and the periodic seam), not at one x-y plane as large as the
+  // chute's floor, and few pairs cross between them. A cell's z-neighbours are adjacent indices.
+  int index(int ix, int iy, int iz) const { return (ix * ny + iy) * nz + iz; }
+  void coords(int c, int& ix, int& iy, int& iz) const {
+    iz = c % nz;
+    iy = (c / nz) % ny;
+    ix = c / (nz * ny);
+  }
   // x, y already wrapped into the box.
   int cell(double x, double y, double z) const {
     const int ix = std::clamp(static_cast<int>(x / cx), 0, nx - 1);
     const int iy = std::clamp(static_cast<int>(y / cy), 0, ny - 1);
     const int iz = std::clamp(static_cast<int>((z - z0) / cz), 0, nz - 1);
-    return (iz * ny + iy) * nx + ix;  // x fastest: the long chute axis sorts last
+    return index(ix, iy, iz);
   }
   // The distinct cells in x (or y) adjacent to index i: with fewer than 3 cells in a periodic
   // direction, -1 and +1 are the same cell and must be visited once.
