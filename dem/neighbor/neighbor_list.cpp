@@ -41,8 +41,8 @@ void bin(const CellGrid& g, const double* xr, const double* yr, const double* zr
 
 }  // namespace
 
-std::vector<int> cell_order(const Particles& p, Box box, double cutoff) {
-  const CellGrid g = grid_for(p, p.z.data(), box, cutoff);
+std::vector<int> cell_order(const Particles& p, Box box, double skin) {
+  const CellGrid g = grid_for(p, p.z.data(), box, 2.0 * max_radius(p) + skin);
   std::vector<int> start, members;
   bin(g, p.x.data(), p.y.data(), p.z.data(), 0, p.n_flow, start, members);
   return members;
@@ -78,7 +78,7 @@ int NeighborBuilder::near_run(int i, int m0, int m1, std::vector<std::int64_t>& 
                               std::vector<int>& cand, int n) const {
   const double *__restrict xr = xr_, *__restrict yr = yr_, *__restrict zr = zr_;
   const double* __restrict rad = p_->radius.data();
-  const double xi = xr[i], yi = yr[i], zi = zr[i], ai = rad[i] + skin_;
+  const double xi = xr[i], yi = yr[i], zi = zr[i], ai = rad[i], skin = skin_;
   const double L = box_.length, W = box_.width;
   const int len = m1 - m0, padded = (len + 7) & ~7;
   const int tested = m0 + padded <= static_cast<int>(p_->size()) ? padded : len;
@@ -87,7 +87,7 @@ int NeighborBuilder::near_run(int i, int m0, int m1, std::vector<std::int64_t>& 
 #pragma omp simd
   for (int q = 0; q < tested; ++q) {
     const int m = m0 + q;
-    const double s = ai + rad[m];
+    const double s = ai + rad[m] + skin;  // summed as in rows()'s near(): the same lists
     ok[q] = squared_distance(Box::nearest(xi - xr[m], L), Box::nearest(yi - yr[m], W),
                              zi - zr[m]) < s * s;
   }

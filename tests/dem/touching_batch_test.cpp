@@ -1,7 +1,8 @@
 // The pair loop's first pass (force/touching_batch.hpp), against a direct distance test: the
 // batch holds exactly the touching partners, with minimum-image separations, in slot order,
-// for rows of every length 0..max_row and across the periodic seams; the springs of the others
-// are reset (also where only one component was nonzero) and those of touching pairs kept.
+// for rows of every length 0..max_row appended one after another, and across the periodic
+// seams; the springs of the others are reset (also where only one component was nonzero) and
+// those of touching pairs kept.
 #include "sift/dem/force/touching_batch.hpp"
 #include "sift/dem/neighbor/neighbor_list.hpp"
 
@@ -66,11 +67,14 @@ TEST_CASE("first pass keeps exactly the touching partners, resets the others' sp
                             sc.length, sc.width};
     std::vector<unsigned char> on(sc.pj.size(), 7);
     int touching = 0, through_seam = 0;
+    // One batch over several rows, as the pair loop fills it: each row appends after the last.
+    ContactBatch b;
     for (int i = 0; i <= max_row; ++i) {
-      ContactBatch b;
+      if (b.n + max_row > ContactBatch::capacity) b.n = 0;
+      const int first = b.n;
       append_touching(in, i, sc.row[i], sc.row[i + 1], sc.pj.data(), sc.xi_x.data(),
                       sc.xi_y.data(), sc.xi_z.data(), on.data(), b);
-      int q = 0;
+      int q = first;
       for (int k = sc.row[i]; k < sc.row[i + 1]; ++k) {
         const int j = sc.pj[k];
         const double dx = nearest(sc.x[i] - sc.x[j], sc.length);

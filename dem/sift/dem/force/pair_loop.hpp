@@ -83,6 +83,7 @@ double contact_rows(const ForceView<Law>& v, int begin, int end, const int* row,
   double* __restrict sy = b.sy;
   double* __restrict sz = b.sz;
   constexpr int batch = ContactBatch::capacity;
+  static_assert(batch >= max_row, "a batch must hold the longest row");
   alignas(64) double ofx[batch], ofy[batch], ofz[batch], omx[batch], omy[batch], omz[batch],
       oli[batch], olj[batch];
   double worst = -std::numeric_limits<double>::infinity();

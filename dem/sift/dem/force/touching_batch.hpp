@@ -15,8 +15,8 @@
 
 namespace sift::dem {
 
-// The touching contacts of a few rows, as contiguous arrays. A batch is filled with whole rows
-// while n + (the next row's length) <= capacity. The squared distance is not kept: the law's
+// The touching contacts of a few rows, as contiguous arrays. The pair loop fills a batch with
+// whole rows while n + max_row <= capacity (no row is longer than max_row). The squared distance is not kept: the law's
 // loop recomputes it from (dx, dy, dz) with squared_distance, bit for bit, for one store less.
 struct ContactBatch {
   static constexpr int capacity = 256;
@@ -41,11 +41,7 @@ inline double squared_distance(double dx, double dy, double dz) {
 }
 
 // Append the touching partners of row i, slots [k0, k1), to b, and reset the springs of the
-// others. on[k] records touch when on != nullptr.
-//
-// Stores dominate this loop (ten batch entries per listed pair, whether it touches or not), so
-// a spring is written only where it must be reset: a pair that has just separated. That is
-// rare, so the one branch on it is predictable, where a branch on touching alone would not be.
+// others (multiplied by 0 without a branch). on[k] records touch when on != nullptr.
 inline void append_touching(const TouchingInputs& in, int i, int k0, int k1, const int* pj,
                             double* xi_x, double* xi_y, double* xi_z, unsigned char* on,
                             ContactBatch& b) {

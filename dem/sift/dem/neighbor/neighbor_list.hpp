@@ -50,9 +50,11 @@ struct NeighborList {
   std::size_t n_slots() const { return j.size(); }
 };
 
-// Sort key for spatial reordering: each flowing particle's cell in a grid of the given cutoff.
-// Returns the permutation (new position k holds old particle perm[k]) by counting sort, stable.
-std::vector<int> cell_order(const Particles& p, Box box, double cutoff);
+// Sort key for spatial reordering: each flowing particle's cell, in the grid NeighborBuilder
+// bins with (cells of the largest pair cutoff, 2 a_max + skin), so that after the sort a cell's
+// members are one index range and the partner search takes its contiguous path. Returns the
+// permutation (new position k holds old particle perm[k]) by counting sort, stable.
+std::vector<int> cell_order(const Particles& p, Box box, double skin);
 
 // Builds both lists in three phases, so that the threads of a parallel region share the
 // expensive middle one: prepare (bin the particles, one thread), rows (the partners of a range
