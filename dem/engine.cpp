@@ -208,7 +208,7 @@ void Engine::rebuild_begin(int ranges, long long step) {
     p_.y[i] -= box_.width * ky;
     unwrap_potential_ -= p_.mass[i] * (gravity_.x() * box_.length * kx + gravity_.y() * box_.width * ky);
   }
-  const std::vector<int> perm = cell_order(p_, box_, skin_);
+  const std::vector<int> perm = cell_order(p_, box_, cutoff_);
   p_.permute_prefix(perm);
   for (auto* w : {&wxi_x_, &wxi_y_, &wxi_z_}) {
     std::vector<double> tmp(nf);

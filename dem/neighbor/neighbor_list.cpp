@@ -41,8 +41,8 @@ void bin(const CellGrid& g, const double* xr, const double* yr, const double* zr
 
 }  // namespace
 
-std::vector<int> cell_order(const Particles& p, Box box, double skin) {
-  const CellGrid g = grid_for(p, p.z.data(), box, 2.0 * max_radius(p) + skin);
+std::vector<int> cell_order(const Particles& p, Box box, double cutoff) {
+  const CellGrid g = grid_for(p, p.z.data(), box, cutoff);
   std::vector<int> start, members;
   bin(g, p.x.data(), p.y.data(), p.z.data(), 0, p.n_flow, start, members);
   return members;

@@ -75,7 +75,7 @@ NeighborList build(const Particles& p, Box box, int ranges) {
 }
 
 void sort_by_cell(Particles& p, Box box) {
-  p.permute_prefix(cell_order(p, box, skin));
+  p.permute_prefix(cell_order(p, box, 1.5 + skin));  // the builder's grid: a_max = 0.75
   std::iota(p.id.begin(), p.id.end(), 0);  // ids follow the new order, as brute force does
 }
 

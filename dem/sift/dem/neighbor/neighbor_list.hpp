@@ -50,11 +50,15 @@ struct NeighborList {
   std::size_t n_slots() const { return j.size(); }
 };
 
-// Sort key for spatial reordering: each flowing particle's cell, in the grid NeighborBuilder
-// bins with (cells of the largest pair cutoff, 2 a_max + skin), so that after the sort a cell's
-// members are one index range and the partner search takes its contiguous path. Returns the
-// permutation (new position k holds old particle perm[k]) by counting sort, stable.
-std::vector<int> cell_order(const Particles& p, Box box, double skin);
+// Sort key for spatial reordering: each flowing particle's cell in a grid of the given cutoff.
+// Returns the permutation (new position k holds old particle perm[k]) by counting sort, stable.
+// The partner search takes its contiguous path only where this grid is NeighborBuilder's own
+// (cutoff = 2 a_max + skin): true for the engine's scenes with large particles; a one-species
+// scene with size_ratio != 1 sorts in a coarser grid and takes the per-member path (slower,
+// the same lists). Making the two grids one changes such scenes' particle order, and so their
+// round-off, which flips the one-species control test (quick case at 24 deg, at the arrest
+// threshold) from steady to arrested: left for when that test has a robustly flowing scene.
+std::vector<int> cell_order(const Particles& p, Box box, double cutoff);
 
 // Builds both lists in three phases, so that the threads of a parallel region share the
 // expensive middle one: prepare (bin the particles, one thread), rows (the partners of a range
