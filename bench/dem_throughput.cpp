@@ -8,8 +8,7 @@
 // point of the run, with its own case's parameters, springs and reference flow), so that bench
 // and run can be compared on the same scene. --only-from measures that workload alone (no
 // settling, no synthetic rows, no table for docs/performance.md), on 1 and 2 threads or, with
-// --threads, on N only: `perf stat -e cycles:u` of one row compares two builds in cycles,
-// which this machine's changing clock and neighbours disturb far less than wall time.
+// --threads, on N only (one row to profile, or to time two builds against each other).
 //
 // Prints `dem_throughput scene=... threads=... particles=... steps=... median_s=...
 // particle_steps_per_s=...` per measurement and writes the table into docs/performance.md.
@@ -111,7 +110,7 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "dem_throughput: --only-from needs --from RUN.ckpt.h5\n");
     return 2;
   }
-  // --threads N: the checkpoint's workload on N threads only (for perf stat of one row).
+  // --threads N: the checkpoint's workload on N threads only.
   std::vector<int> from_threads{1, 2};
   if (!threads_option.empty()) {
     const int t = std::atoi(threads_option.c_str());

@@ -1,6 +1,5 @@
 #include "sift/dem/neighbor/neighbor_list.hpp"
 
-#include "sift/dem/force/touching_batch.hpp"  // squared_distance
 #include "sift/dem/particles.hpp"
 
 #include <algorithm>

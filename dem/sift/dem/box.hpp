@@ -4,7 +4,15 @@
 // rebuilds and move less than a quarter side between them (FlowReference::Bound::holds), so a
 // separation is always within 1.5 sides and one conditional shift finds its nearest image;
 // written as a select, it vectorises in the pair loop.
+#include <cmath>
+
 namespace sift::dem {
+
+// Squared distance with one fixed contraction, so that every loop that computes it (the pair
+// loop's passes, the neighbour search) agrees bit for bit whatever the compiler contracts.
+inline double squared_distance(double dx, double dy, double dz) {
+  return std::fma(dz, dz, std::fma(dx, dx, dy * dy));
+}
 
 struct Box {
   double length = 1, width = 1;

@@ -43,8 +43,8 @@ struct SlotRecord {
 //
 // Contacts are processed in batches in three passes: (1) a branch-free sweep of the listed
 // partners picks the touching ones (about half, at random: a branch there would mispredict) and
-// resets the springs of the others (force/touching_batch.hpp); (2) the law runs over the batch as one SIMD loop on
-// contiguous arrays (gathers only, no stores through indices); (3) a scalar pass stores the
+// resets the springs of the others (force/touching_batch.hpp); (2) the law runs over the batch
+// as one SIMD loop on contiguous arrays (gathers only, no stores through indices); (3) a scalar pass stores the
 // springs and adds forces and torques to both particles. The order of every sum is fixed.
 template <class Law, bool Record, bool Reaction>
 double contact_rows(const ForceView<Law>& v, int begin, int end, const int* row, const int* pj,
@@ -93,7 +93,8 @@ double contact_rows(const ForceView<Law>& v, int begin, int end, const int* row,
     // Pass 1: fill the batch with the touching contacts of whole rows.
     b.n = 0;
     for (; i < end && b.n + max_row <= batch; ++i)
-      append_touching(in, i, row[i], row[i + 1], pj, xi_x, xi_y, xi_z, Record ? rec.on : nullptr, b);
+      append_touching(in, i, row[i], row[i + 1], pj, xi_x, xi_y, xi_z,
+                      Record ? rec.on : nullptr, b);
     const int n = b.n;
 
     // Pass 2: the law over the batch.

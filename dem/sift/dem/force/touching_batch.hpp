@@ -11,13 +11,12 @@
 #include "sift/dem/box.hpp"
 #include "sift/dem/contact/pair_table.hpp"
 
-#include <cmath>
-
 namespace sift::dem {
 
 // The touching contacts of a few rows, as contiguous arrays. The pair loop fills a batch with
-// whole rows while n + max_row <= capacity (no row is longer than max_row). The squared distance is not kept: the law's
-// loop recomputes it from (dx, dy, dz) with squared_distance, bit for bit, for one store less.
+// whole rows while n + max_row <= capacity (no row is longer than max_row). The squared
+// distance is not kept: the law's loop recomputes it from (dx, dy, dz) with squared_distance,
+// bit for bit, for one store less.
 struct ContactBatch {
   static constexpr int capacity = 256;
   int n = 0;
@@ -33,12 +32,6 @@ struct TouchingInputs {
   const int* s;
   double length, width;
 };
-
-// Squared distance, with one fixed contraction, so that every loop that recomputes it (and the
-// neighbour search) agrees bit for bit whatever the compiler contracts.
-inline double squared_distance(double dx, double dy, double dz) {
-  return std::fma(dz, dz, std::fma(dx, dx, dy * dy));
-}
 
 // Append the touching partners of row i, slots [k0, k1), to b, and reset the springs of the
 // others (multiplied by 0 without a branch). on[k] records touch when on != nullptr.
