@@ -22,6 +22,22 @@ constexpr std::size_t min_pooled = 2;
 constexpr std::size_t min_rise_points = 3;
 constexpr double rise_fraction = 0.5;
 
+// The PDE fit starts from the best-determined positive route (smallest relative error): eq. 9 by
+// default, but where B is near zero (the quick case: q_eq9 = 5e-4 +- 0.03) its q barely moves
+// the PDE and is no start at all.
+double pde_fit_start(const QRoutes& q) {
+  double best = 0.01, best_rel = std::numeric_limits<double>::infinity();
+  for (const auto& [value, se] : {std::pair{q.q_eq9, q.q_eq9_se}, std::pair{q.q_wrel, q.q_wrel_se},
+                                  std::pair{q.q_com, q.q_com_se}}) {
+    const double rel = std::isfinite(se) ? se / value : 1e300;  // a route without an error last
+    if (value > 0 && rel < best_rel) {
+      best = value;
+      best_rel = rel;
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 // Linear interpolation written out rather than GSL's: the flow's [z_b, z_s] may reach past the
@@ -138,13 +154,13 @@ Analysis analyse(const Case& c, const std::vector<cg::CgWindowResult>& windows, 
     times.push_back(cmp.t[k] - cmp.t[0]);
     target.insert(target.end(), dem[k].begin(), dem[k].end());
   }
-  const double q_start = a.q.q_eq9 > 0 ? a.q.q_eq9 : (a.q.q_com > 0 ? a.q.q_com : 0.01);
-  const PdeFit pf = fit_pde(c, cmp.h, dem.front(), times, target, q_start);
+  const PdeFit pf = fit_pde(c, cmp.h, dem.front(), times, target, pde_fit_start(a.q));
   a.q.q_pde = pf.q;
   a.q.D_pde = pf.D;
   a.q.q_pde_se = pf.q_se;
   a.q.D_pde_se = pf.D_se;
   a.q.pde_fit_converged = pf.converged;
+  a.q.pde_fit_at_bound = pf.at_bound;
 
   // The route the case asks for; a negative or missing q means the route predicts no upward
   // segregation, and the PDE is run with q = 0 so that the verdict says so.

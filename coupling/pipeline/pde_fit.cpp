@@ -22,8 +22,24 @@ constexpr std::size_t pde_fit_iterations = 40;
 constexpr double pde_fit_xtol = 1e-6, pde_fit_gtol = 1e-8, pde_fit_ftol = 1e-8;
 // The starting diffusivity: Peclet number q0 h / D.
 constexpr double pde_fit_start_peclet = 10.0;
+// The start's bounded parameter x stays within +-this (sin 1.4 = 0.985, inside the bounds).
+constexpr double pde_fit_start_inside = 1.4;
 // The smallest finite-difference step of the Jacobian in ln q and ln D.
 constexpr double pde_fit_min_step = 1e-4;
+
+// The fit's parameters are bounded: ln q and ln D each within a box, reached through MINUIT's
+// sine map, ln p = lo + (hi - lo) (1 + sin x) / 2, so that GSL's unconstrained steps stay in it.
+// Without bounds a start whose history barely moves (q0 from a route with a near-zero B) made the
+// first Gauss-Newton step go to q ~ 1e8: a solve that runs to its step limit, which GSL's driver
+// retried 40 times (9 minutes of the quick case).
+struct LogBox {
+  double lo, hi;
+  double value(double x) const { return lo + 0.5 * (hi - lo) * (1.0 + std::sin(x)); }
+  double slope(double x) const { return 0.5 * (hi - lo) * std::cos(x); }  // d value / dx
+  double inverse(double v) const {
+    return std::asin(std::clamp(2.0 * (v - lo) / (hi - lo) - 1.0, -1.0, 1.0));
+  }
+};
 
 struct PdeFitData {
   const Case* c;
@@ -31,13 +47,16 @@ struct PdeFitData {
   const std::vector<double>* phi0;
   const std::vector<double>* times;
   const std::vector<double>* target;  // (nt x cells), rows after t_e
+  LogBox ln_q, ln_D;
   double step;                        // of the central differences, in ln q and ln D
+  int solves = 0;
 };
 
 int pde_residual(const gsl_vector* x, void* data, gsl_vector* f) {
-  const auto* d = static_cast<const PdeFitData*>(data);
-  const double q = std::exp(gsl_vector_get(x, 0));
-  const double D = std::exp(gsl_vector_get(x, 1));
+  auto* d = static_cast<PdeFitData*>(data);
+  const double q = std::exp(d->ln_q.value(gsl_vector_get(x, 0)));
+  const double D = std::exp(d->ln_D.value(gsl_vector_get(x, 1)));
+  ++d->solves;
   try {
     const auto sol = continuum::solve(seeded_pde(*d->c, q, D, d->h, *d->phi0, *d->times));
     const auto rows = pde_rows(sol, compare_cells);
@@ -52,10 +71,12 @@ int pde_residual(const gsl_vector* x, void* data, gsl_vector* f) {
 // from an adaptive solver accurate to about its rtol; GSL's own differences step by
 // sqrt(machine epsilon) times |x| (here |ln q|), which moves the solution by less than that
 // accuracy: the Jacobian was noise, and the fit stopped far from the answer, marked converged.
-// A step of sqrt(rtol) balances truncation against that noise.
+// A step of sqrt(rtol) balances truncation against that noise. The derivative in ln p is then
+// carried to the bounded parameter x by the box's slope (zero at a bound, where the fit stops).
 int pde_jacobian(const gsl_vector* x, void* data, gsl_matrix* J) {
-  const auto* d = static_cast<const PdeFitData*>(data);
+  auto* d = static_cast<PdeFitData*>(data);
   const std::size_t n = J->size1;
+  const LogBox* box[2] = {&d->ln_q, &d->ln_D};
   double xs[2] = {gsl_vector_get(x, 0), gsl_vector_get(x, 1)};
   gsl_vector_view xv = gsl_vector_view_array(xs, 2);
   std::vector<double> plus(n), minus(n);
@@ -63,14 +84,17 @@ int pde_jacobian(const gsl_vector* x, void* data, gsl_matrix* J) {
     gsl_vector_view fp = gsl_vector_view_array(plus.data(), n);
     gsl_vector_view fm = gsl_vector_view_array(minus.data(), n);
     const double x_j = xs[j];
-    xs[j] = x_j + d->step;
+    const double v = box[j]->value(x_j);
+    const double v_plus = std::min(v + d->step, box[j]->hi);
+    const double v_minus = std::max(v - d->step, box[j]->lo);
+    xs[j] = box[j]->inverse(v_plus);
     int status = pde_residual(&xv.vector, data, &fp.vector);
-    xs[j] = x_j - d->step;
+    xs[j] = box[j]->inverse(v_minus);
     if (status == GSL_SUCCESS) status = pde_residual(&xv.vector, data, &fm.vector);
     xs[j] = x_j;
     if (status != GSL_SUCCESS) return status;
-    for (std::size_t i = 0; i < n; ++i)
-      gsl_matrix_set(J, i, j, (plus[i] - minus[i]) / (2.0 * d->step));
+    const double scale = box[j]->slope(x_j) / (v_plus - v_minus);
+    for (std::size_t i = 0; i < n; ++i) gsl_matrix_set(J, i, j, (plus[i] - minus[i]) * scale);
   }
   return GSL_SUCCESS;
 }
@@ -102,8 +126,15 @@ PdeFit fit_pde(const Case& c, double h, const std::vector<double>& phi0,
                const std::vector<double>& times, const std::vector<double>& target, double q0) {
   PdeFit out;
   const std::size_t n = target.size(), p = 2;
-  if (n <= p || !(q0 > 0)) return out;
-  PdeFitData data{&c, h, &phi0, &times, &target,
+  if (n <= p || !(q0 > 0) || times.empty() || !(times.front() > 0)) return out;
+  // What the history can tell apart: a q that segregates the depth within a twentieth of the
+  // first interval, or that moves it by less than 1e-3 h in the whole history, is at the edge of
+  // what it resolves; likewise a D that mixes the depth within that twentieth, or spreads by
+  // less than 1e-3 h over the history.
+  const double t1 = times.front(), T = times.back();
+  const LogBox ln_q{std::log(1e-3 * h / T), std::log(20.0 * h / t1)};
+  const LogBox ln_D{std::log(1e-6 * h * h / T), std::log(20.0 * h * h / t1)};
+  PdeFitData data{&c, h, &phi0, &times, &target, ln_q, ln_D,
                   std::max(pde_fit_min_step, std::sqrt(c.pde.rtol))};
   gsl_multifit_nlinear_fdf fdf{};
   fdf.f = pde_residual;
@@ -116,32 +147,52 @@ PdeFit fit_pde(const Case& c, double h, const std::vector<double>& phi0,
   const std::unique_ptr<gsl_multifit_nlinear_workspace, GslWorkspaceFree> w(
       gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &params, n, p));
   if (!w) return out;
-  double x0[2] = {std::log(q0), std::log(q0 * h / pde_fit_start_peclet)};
+  // A start inside the bounds (at a bound the map's slope, and so the Jacobian, is zero).
+  const auto start = [](const LogBox& box, double v) {
+    return std::clamp(box.inverse(v), -pde_fit_start_inside, pde_fit_start_inside);
+  };
+  double x0[2] = {start(ln_q, std::log(q0)), start(ln_D, std::log(q0 * h / pde_fit_start_peclet))};
   gsl_vector_view xv = gsl_vector_view_array(x0, p);
-  int info = 0;
+  // GSL's driver goes on after an iteration whose residual failed (it overwrites the status with
+  // its convergence test) and retries the same trial step: this loop stops instead.
   int status = gsl_multifit_nlinear_init(&xv.vector, &fdf, w.get());
-  if (status == GSL_SUCCESS)
-    status = gsl_multifit_nlinear_driver(pde_fit_iterations, pde_fit_xtol, pde_fit_gtol,
-                                         pde_fit_ftol, nullptr, nullptr, &info, w.get());
-  if (status == GSL_SUCCESS || status == GSL_EMAXITER) {
-    const gsl_vector* x = gsl_multifit_nlinear_position(w.get());
-    out.q = std::exp(gsl_vector_get(x, 0));
-    out.D = std::exp(gsl_vector_get(x, 1));
-    const std::unique_ptr<gsl_matrix, GslMatrixFree> covar(gsl_matrix_alloc(p, p));
-    double chisq = 0;
-    gsl_blas_ddot(gsl_multifit_nlinear_residual(w.get()), gsl_multifit_nlinear_residual(w.get()),
-                  &chisq);
-    const double s2 = chisq / static_cast<double>(n - p);
-    // A rank-deficient Jacobian (the history does not depend on q or D) has no covariance.
-    if (gsl_multifit_nlinear_covar(gsl_multifit_nlinear_jac(w.get()), 0.0, covar.get()) ==
-        GSL_SUCCESS) {
-      out.q_se = out.q * std::sqrt(s2 * gsl_matrix_get(covar.get(), 0, 0));
-      out.D_se = out.D * std::sqrt(s2 * gsl_matrix_get(covar.get(), 1, 1));
-    } else {
-      out.q_se = out.D_se = std::numeric_limits<double>::quiet_NaN();
-    }
-    out.converged = status == GSL_SUCCESS;
+  bool converged = false;
+  for (std::size_t it = 0; status == GSL_SUCCESS && it < pde_fit_iterations; ++it) {
+    status = gsl_multifit_nlinear_iterate(w.get());
+    // GSL_ENOPROG: no step lowers the cost; the position stands, and the test judges it.
+    const bool stuck = status == GSL_ENOPROG;
+    if (stuck) status = GSL_SUCCESS;
+    if (status != GSL_SUCCESS) break;
+    int info = 0;
+    converged = gsl_multifit_nlinear_test(pde_fit_xtol, pde_fit_gtol, pde_fit_ftol, &info,
+                                          w.get()) == GSL_SUCCESS;
+    if (converged || stuck) break;
   }
+  out.pde_solves = data.solves;
+  if (status != GSL_SUCCESS) return out;
+  const gsl_vector* x = gsl_multifit_nlinear_position(w.get());
+  const double xq = gsl_vector_get(x, 0), xD = gsl_vector_get(x, 1);
+  const double lq = ln_q.value(xq), lD = ln_D.value(xD);
+  out.q = std::exp(lq);
+  out.D = std::exp(lD);
+  // A bound is where the history stops telling q or D apart: no minimum there, and no error.
+  // (Within 0.05% of the box's range from an edge, where the map's slope is below 0.045.)
+  constexpr double near_edge = 0.999;
+  out.at_bound = std::abs(std::sin(xq)) > near_edge || std::abs(std::sin(xD)) > near_edge;
+  const std::unique_ptr<gsl_matrix, GslMatrixFree> covar(gsl_matrix_alloc(p, p));
+  double chisq = 0;
+  gsl_blas_ddot(gsl_multifit_nlinear_residual(w.get()), gsl_multifit_nlinear_residual(w.get()),
+                &chisq);
+  const double s2 = chisq / static_cast<double>(n - p);
+  // A rank-deficient Jacobian (the history does not depend on q or D) has no covariance. The
+  // errors in x carry to ln q and ln D by the box's slope, and to q and D by q and D.
+  if (!out.at_bound &&
+      gsl_multifit_nlinear_covar(gsl_multifit_nlinear_jac(w.get()), 0.0, covar.get()) ==
+          GSL_SUCCESS) {
+    out.q_se = out.q * std::abs(ln_q.slope(xq)) * std::sqrt(s2 * gsl_matrix_get(covar.get(), 0, 0));
+    out.D_se = out.D * std::abs(ln_D.slope(xD)) * std::sqrt(s2 * gsl_matrix_get(covar.get(), 1, 1));
+  }
+  out.converged = converged && !out.at_bound;
   return out;
 }
 

@@ -100,6 +100,7 @@ void write_fit_group(const h5::Group& root, const Case& c, const Analysis& a) {
   g.set_attr("D_pde_fit", a.q.D_pde * u.scale(Dim::diffusivity));
   g.set_attr("D_pde_fit_se", a.q.D_pde_se * u.scale(Dim::diffusivity));
   g.set_attr("pde_fit_converged", static_cast<std::int64_t>(a.q.pde_fit_converged));
+  g.set_attr("pde_fit_at_bound", static_cast<std::int64_t>(a.q.pde_fit_at_bound));
   if (a.steady) {
     const h5::Group s = g.require_group("steady");
     s.set_attr("t0", u.to_user(a.steady->t0, Dim::time));
@@ -198,7 +199,7 @@ std::string summary_markdown(const Case& c, const Analysis& a, const DemRecord& 
   s += fmt::format("| q, eq. 9 (B g cos θ / c, pooled) | {} |\n", fmt_pm(a.q.q_eq9 * vs, a.q.q_eq9_se * vs, vu));
   s += fmt::format("| q, from w_l - w = q <φ_s>_l (pooled) | {} |\n", fmt_pm(a.q.q_wrel * vs, a.q.q_wrel_se * vs, vu));
   s += fmt::format("| q, centre-of-mass slope | {} |\n", fmt_pm(a.q.q_com * vs, a.q.q_com_se * vs, vu));
-  s += fmt::format("| q, PDE least squares{} | {} |\n", a.q.pde_fit_converged ? "" : " (not converged)",
+  s += fmt::format("| q, PDE least squares{} | {} |\n", a.q.pde_fit_at_bound ? " (at a bound)" : a.q.pde_fit_converged ? "" : " (not converged)",
                    fmt_pm(a.q.q_pde * vs, a.q.q_pde_se * vs, vu));
   s += fmt::format("| D, PDE least squares | {} |\n",
                    fmt_pm(a.q.D_pde * u.scale(Dim::diffusivity), a.q.D_pde_se * u.scale(Dim::diffusivity),

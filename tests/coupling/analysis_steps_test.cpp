@@ -194,6 +194,36 @@ TEST_CASE("PDE fit: recovers the q and D of a history the PDE made, from a start
   CHECK(std::isnan(fit_pde(c, h, phi0, {20.0}, {0.25}, 0.05).q));
 }
 
+TEST_CASE("PDE fit: a start that barely moves the PDE (q0 up to 1000x too small) or 10x too "
+          "large still finds q and D, in a bounded number of solves", "[pipeline]") {
+  // The quick case's eq. 9 route gave q0 = 5e-4 where q ~ 0.02: unbounded, the first step went
+  // to q ~ 1e8 and the fit spent 9 minutes retrying it.
+  const Case c = pde_case();
+  const double h = 10.0, q = 0.05, D = q * h / 25.0;
+  const std::vector<double> phi0(compare_cells, 0.25);
+  std::vector<double> times;
+  for (int k = 1; k <= 10; ++k) times.push_back(0.1 * k * h / q);
+  const std::vector<double> target = pde_history(c, q, D, h, times);
+  for (const double q0 : {1e-2 * q, 1e-3 * q, 10 * q}) {
+    INFO("q0 = " << q0);
+    const PdeFit fit = fit_pde(c, h, phi0, times, target, q0);
+    CHECK(fit.converged);
+    CHECK_FALSE(fit.at_bound);
+    CHECK(fit.q == Approx(q).epsilon(1e-3));
+    CHECK(fit.D == Approx(D).epsilon(1e-2));
+    CHECK(fit.pde_solves <= 5 * 40);  // GSL's iterations, each a residual and a Jacobian
+  }
+  // (A start 100x too large lands where q and D both equilibrate the depth within the first
+  // interval: the history is then its steady state, flat in q and D. The analysis starts from
+  // the best-determined route.)
+
+  // A history that stays mixed: a q that moves the depth by less than 1% in the whole history.
+  const std::vector<double> mixed(target.size(), 0.25);
+  const PdeFit none = fit_pde(c, h, phi0, times, mixed, q);
+  CHECK(none.q * times.back() / h < 0.01);
+  CHECK(none.pde_solves <= 5 * 40);
+}
+
 TEST_CASE("seeded comparison: the PDE's own history agrees with it; a history that stays mixed "
           "does not rise", "[pipeline]") {
   const Case c = pde_case();

@@ -42,6 +42,7 @@ struct QRoutes {
   double q_pde = none, D_pde = none;     // least-squares fit of the PDE to the DEM history
   double q_pde_se = none, D_pde_se = none;
   bool pde_fit_converged = false;
+  bool pde_fit_at_bound = false;  // q or D at the edge of what the history resolves
 };
 
 struct Analysis {

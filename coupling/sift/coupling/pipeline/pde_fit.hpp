@@ -1,8 +1,8 @@
 #pragma once
 // Analysis step 3, the PDE route: a nonlinear least-squares fit of the seeded PDE's (q, D) to the
-// DEM's phi_l(z, t) history (GSL's trust-region solver, in log parameters so both stay positive;
-// the Jacobian by central differences with a step of sqrt(pde.rtol) in ln q and ln D), with
-// standard errors from the Jacobian's covariance.
+// DEM's phi_l(z, t) history (GSL's trust-region solver, in log parameters so both stay positive,
+// bounded to what the history resolves; the Jacobian by central differences with a step of
+// sqrt(pde.rtol) in ln q and ln D), with standard errors from the Jacobian's covariance.
 #include <limits>
 #include <vector>
 
@@ -14,14 +14,17 @@ struct PdeFit {
   static constexpr double none = std::numeric_limits<double>::quiet_NaN();
   double q = none, D = none;
   double q_se = none, D_se = none;  // NaN where the Jacobian is rank-deficient
-  bool converged = false;           // GSL reached its tolerances (false at its iteration limit,
-                                    // and when nothing was fitted)
+  bool converged = false;           // GSL reached its tolerances inside the bounds (false at
+                                    // its iteration limit, at a bound, when nothing was fitted)
+  bool at_bound = false;            // q or D ended at the edge of what the history resolves
+  int pde_solves = 0;               // PDE solves the fit made (its cost)
 };
 
 // phi0: the profile at the start on compare_cells cells of [0, h]; target: the profiles at
 // `times` (after the start), one row of compare_cells after another. q0: the starting q
-// (the starting D gives a Peclet number q0 h / D of 10). Returns all NaN
-// when there is too little data or GSL fails.
+// (the starting D gives a Peclet number q0 h / D of 10). q is bounded to [1e-3 h / T, 20 h / t1]
+// and D to [1e-6 h^2 / T, 20 h^2 / t1] (t1, T: the first and last of `times`). Returns all NaN
+// when there is too little data or a PDE solve fails.
 PdeFit fit_pde(const Case& c, double h, const std::vector<double>& phi0,
                const std::vector<double>& times, const std::vector<double>& target, double q0);
 
