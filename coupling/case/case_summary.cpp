@@ -8,29 +8,52 @@
 
 namespace sift::coupling {
 
+namespace {
+
 // What a run does, counted, at the costs `sift run` measured on this 2-core machine class
-// (docs/performance.md, "What sift check estimates"): every step costs step_cost per particle,
-// every neighbour-list build build_cost per particle, and a flowing chute rebuilds about
-// builds_per_time times per sqrt(d_s/g) at skin 0.2 d_s (the trigger is a particle's deviation
-// from the mean flow reaching about skin/2, so builds scale as 1/skin; at most one per step).
-// The costs include the coarse-graining. A second thread gives thread_gain of a core; the
-// monolayer base adds about 0.7 particles per unit of base area.
+// (docs/performance.md, "What sift check estimates", eight runs of 369-6742 particles): every
+// step costs step_cost per particle, every neighbour-list build build_cost per particle (one
+// thread, coarse-graining included), and a flowing chute rebuilds about builds_per_time times per
+// sqrt(d_s/g) at skin 0.2 d_s (the trigger is a particle's deviation from the mean flow reaching
+// about skin/2, so builds scale as 1/skin; at most one per step; measured 12-34, 30 is the
+// paper's soft scene). On two threads the steps gain step_gain, reached from 1 at
+// gain_from_particles to its full value at full_gain_particles (a small scene's threads spend
+// their time passing cache lines between the two cores), and a build costs build_penalty times
+// its one-thread cost (thread 0 sorts, bins and assembles every list alone, reading what the
+// other core wrote).
 struct RunCost {
-  static constexpr double step_cost = 7.5e-8;   // s per particle-step, one thread
-  static constexpr double build_cost = 6.9e-7;  // s per particle-build, one thread
+  static constexpr double step_cost = 4.7e-8;   // s per particle-step, one thread
+  static constexpr double build_cost = 4.7e-7;  // s per particle-build, one thread
   static constexpr double builds_per_time = 30.0;
-  static constexpr double thread_gain = 0.55;
+  static constexpr double step_gain = 1.78;
+  static constexpr double gain_from_particles = 1100, full_gain_particles = 6000;
+  static constexpr double build_penalty = 1.45;
 };
+
+// Flowing particles and the monolayer base's (about 0.7 per unit of base area).
+double counted_particles(const dem::DemParams& d) {
+  return d.n_small + d.n_large + 0.7 * d.length * d.width * d.base_layers;
+}
+
+}  // namespace
 
 DemWork estimated_dem_work(const Case& c) {
   const auto& d = c.dem;
   DemWork w;
   w.steps = std::ceil(d.t_end / d.time_step);
   w.builds = std::min(w.steps, RunCost::builds_per_time * (0.2 / d.skin) * d.t_end);
-  const double base = 0.7 * d.length * d.width * d.base_layers;
-  const double n = d.n_small + d.n_large + base;
-  const double speedup = 1.0 + RunCost::thread_gain * (std::max(1, d.threads) - 1);
-  w.seconds = n * (w.steps * RunCost::step_cost + w.builds * RunCost::build_cost) / speedup;
+  const double n = counted_particles(d);
+  // More than two threads were never measured here: counted as two.
+  double step_gain = 1.0, build_factor = 1.0;
+  if (d.threads > 1) {
+    const double ramp = std::clamp((n - RunCost::gain_from_particles) /
+                                       (RunCost::full_gain_particles - RunCost::gain_from_particles),
+                                   0.0, 1.0);
+    step_gain = 1.0 + (RunCost::step_gain - 1.0) * ramp;
+    build_factor = RunCost::build_penalty;
+  }
+  w.seconds = n * (w.steps * RunCost::step_cost / step_gain +
+                   w.builds * RunCost::build_cost * build_factor);
   return w;
 }
 
@@ -56,6 +79,10 @@ std::string case_summary(const Case& c) {
   s += fmt::format("# estimated DEM wall time: {:.3g} s on {} thread(s) ({:.4g} steps, about {:.3g} "
                    "neighbour-list builds; sift engine, this machine class)\n",
                    w.seconds, d.threads, w.steps, w.builds);
+  const double n = counted_particles(d);
+  if (d.threads > 1 && n < RunCost::gain_from_particles)
+    s += fmt::format("# note: {:.0f} particles gain nothing from a second thread on this machine "
+                     "class (the quick case ran 2x slower on two): dem.threads = 1 is faster\n", n);
   return s;
 }
 

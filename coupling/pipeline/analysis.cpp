@@ -24,13 +24,14 @@ constexpr double rise_fraction = 0.5;
 
 // The PDE fit starts from the best-determined positive route (smallest relative error): eq. 9 by
 // default, but where B is near zero (the quick case: q_eq9 = 5e-4 +- 0.03) its q barely moves
-// the PDE and is no start at all.
+// the PDE and is no start at all. A route without an error counts as 100% uncertain, so it
+// beats a route consistent with zero.
 double pde_fit_start(const QRoutes& q) {
   double best = 0.01, best_rel = std::numeric_limits<double>::infinity();
   for (const auto& [value, se] : {std::pair{q.q_eq9, q.q_eq9_se}, std::pair{q.q_wrel, q.q_wrel_se},
                                   std::pair{q.q_com, q.q_com_se}}) {
-    const double rel = std::isfinite(se) ? se / value : 1e300;  // a route without an error last
-    if (value > 0 && rel < best_rel) {
+    const double rel = std::isfinite(se) ? se / value : 1.0;
+    if (value > 0 && std::isfinite(value) && rel < best_rel) {
       best = value;
       best_rel = rel;
     }

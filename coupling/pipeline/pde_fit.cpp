@@ -24,6 +24,8 @@ constexpr double pde_fit_xtol = 1e-6, pde_fit_gtol = 1e-8, pde_fit_ftol = 1e-8;
 constexpr double pde_fit_start_peclet = 10.0;
 // The start's bounded parameter x stays within +-this (sin 1.4 = 0.985, inside the bounds).
 constexpr double pde_fit_start_inside = 1.4;
+// The residual of a trial step whose PDE solve failed: above any profile difference.
+constexpr double pde_fit_failed_residual = 10.0;
 // The smallest finite-difference step of the Jacobian in ln q and ln D.
 constexpr double pde_fit_min_step = 1e-4;
 
@@ -52,8 +54,8 @@ struct PdeFitData {
   int solves = 0;
 };
 
-int pde_residual(const gsl_vector* x, void* data, gsl_vector* f) {
-  auto* d = static_cast<PdeFitData*>(data);
+// The residual at x; false where the PDE solve fails (a solver error, its step limit).
+bool evaluate(const gsl_vector* x, PdeFitData* d, gsl_vector* f) {
   const double q = std::exp(d->ln_q.value(gsl_vector_get(x, 0)));
   const double D = std::exp(d->ln_D.value(gsl_vector_get(x, 1)));
   ++d->solves;
@@ -62,8 +64,16 @@ int pde_residual(const gsl_vector* x, void* data, gsl_vector* f) {
     const auto rows = pde_rows(sol, compare_cells);
     for (std::size_t i = 0; i < rows.size(); ++i) gsl_vector_set(f, i, rows[i] - (*d->target)[i]);
   } catch (const std::exception&) {
-    return GSL_EBADFUNC;
+    return false;
   }
+  return true;
+}
+
+// GSL's residual. A trial step whose solve fails gets a residual larger than any profile's
+// (phi differences lie in [-1, 1]), so the trust region rejects it and shrinks: GSL itself stops
+// at a failed residual and would lose the fit's position.
+int pde_residual(const gsl_vector* x, void* data, gsl_vector* f) {
+  if (!evaluate(x, static_cast<PdeFitData*>(data), f)) gsl_vector_set_all(f, pde_fit_failed_residual);
   return GSL_SUCCESS;
 }
 
@@ -72,7 +82,8 @@ int pde_residual(const gsl_vector* x, void* data, gsl_vector* f) {
 // sqrt(machine epsilon) times |x| (here |ln q|), which moves the solution by less than that
 // accuracy: the Jacobian was noise, and the fit stopped far from the answer, marked converged.
 // A step of sqrt(rtol) balances truncation against that noise. The derivative in ln p is then
-// carried to the bounded parameter x by the box's slope (zero at a bound, where the fit stops).
+// carried to the bounded parameter x by the box's slope (zero at a bound, where that parameter
+// freezes).
 int pde_jacobian(const gsl_vector* x, void* data, gsl_matrix* J) {
   auto* d = static_cast<PdeFitData*>(data);
   const std::size_t n = J->size1;
@@ -88,11 +99,11 @@ int pde_jacobian(const gsl_vector* x, void* data, gsl_matrix* J) {
     const double v_plus = std::min(v + d->step, box[j]->hi);
     const double v_minus = std::max(v - d->step, box[j]->lo);
     xs[j] = box[j]->inverse(v_plus);
-    int status = pde_residual(&xv.vector, data, &fp.vector);
+    bool ok = evaluate(&xv.vector, d, &fp.vector);
     xs[j] = box[j]->inverse(v_minus);
-    if (status == GSL_SUCCESS) status = pde_residual(&xv.vector, data, &fm.vector);
+    ok = ok && evaluate(&xv.vector, d, &fm.vector);
     xs[j] = x_j;
-    if (status != GSL_SUCCESS) return status;
+    if (!ok) return GSL_EBADFUNC;
     const double scale = box[j]->slope(x_j) / (v_plus - v_minus);
     for (std::size_t i = 0; i < n; ++i) gsl_matrix_set(J, i, j, (plus[i] - minus[i]) * scale);
   }
@@ -153,23 +164,30 @@ PdeFit fit_pde(const Case& c, double h, const std::vector<double>& phi0,
   };
   double x0[2] = {start(ln_q, std::log(q0)), start(ln_D, std::log(q0 * h / pde_fit_start_peclet))};
   gsl_vector_view xv = gsl_vector_view_array(x0, p);
-  // GSL's driver goes on after an iteration whose residual failed (it overwrites the status with
-  // its convergence test) and retries the same trial step: this loop stops instead.
-  int status = gsl_multifit_nlinear_init(&xv.vector, &fdf, w.get());
-  bool converged = false;
-  for (std::size_t it = 0; status == GSL_SUCCESS && it < pde_fit_iterations; ++it) {
-    status = gsl_multifit_nlinear_iterate(w.get());
-    // GSL_ENOPROG: no step lowers the cost; the position stands, and the test judges it.
+  // GSL's driver goes on after an iteration that failed (it overwrites the status with its
+  // convergence test) and retries the same trial step; this loop stops instead. A failed
+  // Jacobian (at an accepted position, whose residual is valid) keeps that position, unconverged.
+  if (gsl_multifit_nlinear_init(&xv.vector, &fdf, w.get()) != GSL_SUCCESS) {
+    out.pde_solves = data.solves;
+    return out;  // no valid start: nothing fitted
+  }
+  bool converged = false, failed = false;
+  for (std::size_t it = 0; it < pde_fit_iterations; ++it) {
+    const int status = gsl_multifit_nlinear_iterate(w.get());
+    // GSL_ENOPROG: no trial step lowered the cost. Its last step is then tiny whatever the fit's
+    // state, so only the gradient test (info 2) tells a minimum from a fit that never moved.
     const bool stuck = status == GSL_ENOPROG;
-    if (stuck) status = GSL_SUCCESS;
-    if (status != GSL_SUCCESS) break;
+    if (status != GSL_SUCCESS && !stuck) {
+      failed = true;
+      break;
+    }
     int info = 0;
     converged = gsl_multifit_nlinear_test(pde_fit_xtol, pde_fit_gtol, pde_fit_ftol, &info,
-                                          w.get()) == GSL_SUCCESS;
+                                          w.get()) == GSL_SUCCESS &&
+                (!stuck || info == 2);
     if (converged || stuck) break;
   }
   out.pde_solves = data.solves;
-  if (status != GSL_SUCCESS) return out;
   const gsl_vector* x = gsl_multifit_nlinear_position(w.get());
   const double xq = gsl_vector_get(x, 0), xD = gsl_vector_get(x, 1);
   const double lq = ln_q.value(xq), lD = ln_D.value(xD);
@@ -186,13 +204,13 @@ PdeFit fit_pde(const Case& c, double h, const std::vector<double>& phi0,
   const double s2 = chisq / static_cast<double>(n - p);
   // A rank-deficient Jacobian (the history does not depend on q or D) has no covariance. The
   // errors in x carry to ln q and ln D by the box's slope, and to q and D by q and D.
-  if (!out.at_bound &&
+  if (!out.at_bound && !failed &&
       gsl_multifit_nlinear_covar(gsl_multifit_nlinear_jac(w.get()), 0.0, covar.get()) ==
           GSL_SUCCESS) {
     out.q_se = out.q * std::abs(ln_q.slope(xq)) * std::sqrt(s2 * gsl_matrix_get(covar.get(), 0, 0));
     out.D_se = out.D * std::abs(ln_D.slope(xD)) * std::sqrt(s2 * gsl_matrix_get(covar.get(), 1, 1));
   }
-  out.converged = converged && !out.at_bound;
+  out.converged = converged && !failed && !out.at_bound;
   return out;
 }
 

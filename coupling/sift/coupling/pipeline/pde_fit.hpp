@@ -13,7 +13,8 @@ namespace sift::coupling {
 struct PdeFit {
   static constexpr double none = std::numeric_limits<double>::quiet_NaN();
   double q = none, D = none;
-  double q_se = none, D_se = none;  // NaN where the Jacobian is rank-deficient
+  double q_se = none, D_se = none;  // NaN where the Jacobian is rank-deficient, at a bound,
+                                    // or after a failed solve
   bool converged = false;           // GSL reached its tolerances inside the bounds (false at
                                     // its iteration limit, at a bound, when nothing was fitted)
   bool at_bound = false;            // q or D ended at the edge of what the history resolves
@@ -24,7 +25,8 @@ struct PdeFit {
 // `times` (after the start), one row of compare_cells after another. q0: the starting q
 // (the starting D gives a Peclet number q0 h / D of 10). q is bounded to [1e-3 h / T, 20 h / t1]
 // and D to [1e-6 h^2 / T, 20 h^2 / t1] (t1, T: the first and last of `times`). Returns all NaN
-// when there is too little data or a PDE solve fails.
+// when there is too little data or the start's solve fails; a failed solve later leaves the
+// last accepted position, not converged.
 PdeFit fit_pde(const Case& c, double h, const std::vector<double>& phi0,
                const std::vector<double>& times, const std::vector<double>& target, double q0);
 

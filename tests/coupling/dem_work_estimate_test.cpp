@@ -1,0 +1,44 @@
+// sift check's DEM work estimate: the steps it counts are the run's, builds never outnumber
+// steps, and a second thread is credited only where the measured runs found a gain (a 373-particle
+// scene ran 2x slower on two threads; the 6742-particle paper scene 1.3-1.8x faster).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "sift/coupling/case/case_reader.hpp"
+#include "sift/coupling/case/case_summary.hpp"
+
+using sift::coupling::estimated_dem_work;
+using sift::coupling::read_case_text;
+
+namespace {
+sift::coupling::Case chute(int n_small, int threads, double t_end) {
+  return read_case_text("[dem]\nn_small = " + std::to_string(n_small) + "\nthreads = " +
+                            std::to_string(threads) + "\nt_end = " + std::to_string(t_end) + "\n",
+                        "estimate.toml");
+}
+}  // namespace
+
+TEST_CASE("DEM work estimate: steps are t_end / dt, builds at most one per step", "[case]") {
+  const auto c = chute(300, 1, 100.0);
+  const auto w = estimated_dem_work(c);
+  CHECK(w.steps == std::ceil(c.dem.t_end / c.dem.time_step));
+  CHECK(w.builds <= w.steps);
+  CHECK(w.seconds > 0);
+  // Twice the simulated time, twice the work.
+  CHECK(estimated_dem_work(chute(300, 1, 200.0)).seconds == Approx(2 * w.seconds).epsilon(1e-12));
+  // A skin so small that every step rebuilds: builds == steps.
+  auto tight = c;
+  tight.dem.skin = 1e-4;
+  CHECK(estimated_dem_work(tight).builds == w.steps);
+}
+
+TEST_CASE("DEM work estimate: a second thread is credited only for large scenes", "[case]") {
+  const double small1 = estimated_dem_work(chute(300, 1, 100.0)).seconds;
+  const double small2 = estimated_dem_work(chute(300, 2, 100.0)).seconds;
+  CHECK(small2 >= small1);  // no gain below about 1100 particles
+  const double large1 = estimated_dem_work(chute(5000, 1, 10.0)).seconds;
+  const double large2 = estimated_dem_work(chute(5000, 2, 10.0)).seconds;
+  CHECK(large2 < large1 / 1.2);
+  CHECK(large2 > large1 / 2.0);  // never more than the two cores
+}
