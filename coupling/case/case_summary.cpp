@@ -11,7 +11,7 @@ namespace sift::coupling {
 namespace {
 
 // What a run does, counted, at the costs `sift run` measured on this 2-core machine class
-// (docs/performance.md, "What sift check estimates", eight runs of 369-6742 particles): every
+// (docs/performance.md, "What sift check estimates", nine runs of 373-6773 particles): every
 // step costs step_cost per particle, every neighbour-list build build_cost per particle (one
 // thread, coarse-graining included), and a flowing chute rebuilds about builds_per_time times per
 // sqrt(d_s/g) at skin 0.2 d_s (the trigger is a particle's deviation from the mean flow reaching
@@ -19,8 +19,9 @@ namespace {
 // paper's soft scene). On two threads the steps gain step_gain, reached from 1 at
 // gain_from_particles to its full value at full_gain_particles (a small scene's threads spend
 // their time passing cache lines between the two cores), and a build costs build_penalty times
-// its one-thread cost (thread 0 sorts, bins and assembles every list alone, reading what the
-// other core wrote).
+// its one-thread cost: a fit to the measured runs (the soft scene's many builds made its runs
+// slower than the steps' gain alone predicts), not a phase the profile shows; this machine's
+// two-thread speed moves by +-20% over minutes.
 struct RunCost {
   static constexpr double step_cost = 4.7e-8;   // s per particle-step, one thread
   static constexpr double build_cost = 4.7e-7;  // s per particle-build, one thread
