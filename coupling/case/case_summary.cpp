@@ -47,9 +47,8 @@ DemWork estimated_dem_work(const Case& c) {
   // More than two threads were never measured here: counted as two.
   double step_gain = 1.0, build_factor = 1.0;
   if (d.threads > 1) {
-    const double ramp = std::clamp((n - RunCost::gain_from_particles) /
-                                       (RunCost::full_gain_particles - RunCost::gain_from_particles),
-                                   0.0, 1.0);
+    const double span = RunCost::full_gain_particles - RunCost::gain_from_particles;
+    const double ramp = std::clamp((n - RunCost::gain_from_particles) / span, 0.0, 1.0);
     step_gain = 1.0 + (RunCost::step_gain - 1.0) * ramp;
     build_factor = RunCost::build_penalty;
   }

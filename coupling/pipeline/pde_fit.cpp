@@ -73,7 +73,8 @@ bool evaluate(const gsl_vector* x, PdeFitData* d, gsl_vector* f) {
 // (phi differences lie in [-1, 1]), so the trust region rejects it and shrinks: GSL itself stops
 // at a failed residual and would lose the fit's position.
 int pde_residual(const gsl_vector* x, void* data, gsl_vector* f) {
-  if (!evaluate(x, static_cast<PdeFitData*>(data), f)) gsl_vector_set_all(f, pde_fit_failed_residual);
+  if (!evaluate(x, static_cast<PdeFitData*>(data), f))
+    gsl_vector_set_all(f, pde_fit_failed_residual);
   return GSL_SUCCESS;
 }
 

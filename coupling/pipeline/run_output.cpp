@@ -199,7 +199,10 @@ std::string summary_markdown(const Case& c, const Analysis& a, const DemRecord& 
   s += fmt::format("| q, eq. 9 (B g cos θ / c, pooled) | {} |\n", fmt_pm(a.q.q_eq9 * vs, a.q.q_eq9_se * vs, vu));
   s += fmt::format("| q, from w_l - w = q <φ_s>_l (pooled) | {} |\n", fmt_pm(a.q.q_wrel * vs, a.q.q_wrel_se * vs, vu));
   s += fmt::format("| q, centre-of-mass slope | {} |\n", fmt_pm(a.q.q_com * vs, a.q.q_com_se * vs, vu));
-  s += fmt::format("| q, PDE least squares{} | {} |\n", a.q.pde_fit_at_bound ? " (at a bound)" : a.q.pde_fit_converged ? "" : " (not converged)",
+  const char* fit_state = a.q.pde_fit_at_bound    ? " (at a bound)"
+                          : a.q.pde_fit_converged ? ""
+                                                  : " (not converged)";
+  s += fmt::format("| q, PDE least squares{} | {} |\n", fit_state,
                    fmt_pm(a.q.q_pde * vs, a.q.q_pde_se * vs, vu));
   s += fmt::format("| D, PDE least squares | {} |\n",
                    fmt_pm(a.q.D_pde * u.scale(Dim::diffusivity), a.q.D_pde_se * u.scale(Dim::diffusivity),

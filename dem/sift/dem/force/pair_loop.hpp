@@ -44,8 +44,8 @@ struct SlotRecord {
 // Contacts are processed in batches in three passes: (1) a branch-free sweep of the listed
 // partners picks the touching ones (about half, at random: a branch there would mispredict) and
 // resets the springs of the others (force/touching_batch.hpp); (2) the law runs over the batch
-// as one SIMD loop on contiguous arrays (gathers only, no stores through indices); (3) a scalar pass stores the
-// springs and adds forces and torques to both particles. The order of every sum is fixed.
+// as one SIMD loop on contiguous arrays (gathers only, no stores through indices); (3) a scalar
+// pass stores the springs and adds forces and torques to both particles. The order of every sum is fixed.
 template <class Law, bool Record, bool Reaction>
 double contact_rows(const ForceView<Law>& v, int begin, int end, const int* row, const int* pj,
                     const int* write, double* xi_x, double* xi_y, double* xi_z, SlotRecord rec) {
