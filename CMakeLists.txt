@@ -10,7 +10,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(SIFT_NATIVE "Compile for this CPU (-march=native: AVX-512 in the DEM loops)" ON)
+option(SIFT_NATIVE "Compile for this CPU (-march=native: AVX2 or AVX-512 in the DEM loops)" ON)
 option(SIFT_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(SIFT_FUZZ "Build the libFuzzer target for the case reader (needs clang)" OFF)
 option(SIFT_BUILD_TESTS "Build the test suite" ON)
@@ -21,6 +21,11 @@ add_compile_options(-Wall -Wextra)
 # must keep a scalar call path beside every sqrt, which stopped the contact law's `omp simd`
 # batch (dem/sift/dem/force/pair_loop.hpp) from vectorising at all: it ran scalar.
 add_compile_options(-fno-math-errno)
+# Nothing here enables floating-point traps either. While GCC must honour them it will not
+# if-convert a square root, division or product under a branch without masked instructions:
+# with AVX-512 (masks) the contact law vectorised, with AVX2 (Zen 3) it ran scalar, 2.6x slower
+# per step (docs/performance.md, 2026-12-17).
+add_compile_options(-fno-trapping-math)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 if(SIFT_NATIVE)
   add_compile_options(-march=native)
