@@ -10,7 +10,7 @@ namespace sift::coupling {
 
 namespace {
 
-// What a run does, counted, at the costs `sift run` measured on this 2-core machine class
+// What a run does, counted, at the costs `sift run` measured on a 2-core AVX-512 host (Zen 5)
 // (docs/performance.md, "What sift check estimates", nine runs of 373-6773 particles): every
 // step costs step_cost per particle, every neighbour-list build build_cost per particle (one
 // thread, coarse-graining included), and a flowing chute rebuilds about builds_per_time times per
@@ -58,7 +58,7 @@ DemWork estimated_dem_work(const Case& c) {
 }
 
 
-std::string case_summary(const Case& c) {
+std::string case_summary(const Case& c, EstimateHost host) {
   const auto& d = c.dem;
   std::string s;
   if (c.units.si) {
@@ -77,12 +77,17 @@ std::string case_summary(const Case& c) {
                    d.n_small, d.n_large, d.contact_time / d.time_step, d.time_step, steps, kn);
   const DemWork w = estimated_dem_work(c);
   s += fmt::format("# estimated DEM wall time: {:.3g} s on {} thread(s) ({:.4g} steps, about {:.3g} "
-                   "neighbour-list builds; sift engine, this machine class)\n",
+                   "neighbour-list builds; sift engine, at costs measured on a 2-core AVX-512 "
+                   "host)\n",
                    w.seconds, d.threads, w.steps, w.builds);
+  if (!host.avx512)
+    s += "# note: this CPU has no AVX-512, so the DEM's SIMD loops run at half width: on a "
+         "2-core Zen 3 (AVX2) host the soft paper case to t = 4 s took 1.8x this estimate on "
+         "2 threads (docs/performance.md)\n";
   const double n = counted_particles(d);
   if (d.threads > 1 && n < RunCost::gain_from_particles)
-    s += fmt::format("# note: {:.0f} particles gain nothing from a second thread on this machine "
-                     "class (the quick case ran 2x slower on two): dem.threads = 1 is faster\n", n);
+    s += fmt::format("# note: {:.0f} particles gain nothing from a second thread on the measured "
+                     "host (the quick case ran 2x slower on two): dem.threads = 1 is faster\n", n);
   return s;
 }
 

@@ -42,3 +42,18 @@ TEST_CASE("DEM work estimate: a second thread is credited only for large scenes"
   CHECK(large2 < large1 / 1.2);
   CHECK(large2 > large1 / 2.0);  // never more than the two cores
 }
+
+TEST_CASE("sift check says when its costs were measured on another kind of CPU", "[case]") {
+  using sift::coupling::case_summary;
+  const auto c = chute(300, 1, 100.0);
+  const std::string on_avx512 = case_summary(c, {.avx512 = true});
+  const std::string on_avx2 = case_summary(c, {.avx512 = false});
+  CHECK(on_avx512.find("no AVX-512") == std::string::npos);
+  CHECK(on_avx2.find("this CPU has no AVX-512") != std::string::npos);
+  // The estimate itself is the same line on both: the note qualifies it, it does not rescale.
+  const auto line = [](const std::string& s) {
+    const auto b = s.find("# estimated DEM wall time");
+    return s.substr(b, s.find('\n', b) - b);
+  };
+  CHECK(line(on_avx512) == line(on_avx2));
+}

@@ -1,16 +1,23 @@
 #pragma once
 // What a resolved case implies, for `sift check` and `sift sweep --dry-run`: scale factors, time
-// steps, step count, stiffness, and the DEM's work and wall time on this machine class.
+// steps, step count, stiffness, and the DEM's work and wall time on the measured host class.
 #include <string>
 
 #include "sift/coupling/case/case.hpp"
 
 namespace sift::coupling {
 
-// The derived quantities `sift check` prints above the resolved case.
-std::string case_summary(const Case& c);
+// The CPU the estimate is for. The costs were measured on AVX-512 hosts; without AVX-512 the
+// DEM's SIMD loops run at half the width (the caller asks the CPU: the summary stays a function
+// of its arguments).
+struct EstimateHost {
+  bool avx512 = true;
+};
 
-// The DEM's work and wall time on this machine class: steps and neighbour-list builds counted,
+// The derived quantities `sift check` prints above the resolved case.
+std::string case_summary(const Case& c, EstimateHost host = {});
+
+// The DEM's work and wall time on the measured host class (2 cores, AVX-512): steps and neighbour-list builds counted,
 // at measured costs (docs/performance.md, "What sift check estimates").
 struct DemWork {
   double steps = 0, builds = 0, seconds = 0;
