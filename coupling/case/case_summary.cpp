@@ -82,8 +82,8 @@ std::string case_summary(const Case& c, EstimateHost host) {
                    w.seconds, d.threads, w.steps, w.builds);
   if (!host.avx512)
     s += "# note: this CPU has no AVX-512, so the DEM's SIMD loops run at half width: on a "
-         "2-core Zen 3 (AVX2) host the soft paper case to t = 4 s took 1.8x this estimate on "
-         "2 threads (docs/performance.md)\n";
+         "2-core Zen 3 (AVX2) host the soft paper case to t = 4 s took 2.1x this estimate on "
+         "1 thread and 1.8x on 2 (docs/performance.md)\n";
   const double n = counted_particles(d);
   if (d.threads > 1 && n < RunCost::gain_from_particles)
     s += fmt::format("# note: {:.0f} particles gain nothing from a second thread on the measured "

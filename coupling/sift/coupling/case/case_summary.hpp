@@ -17,8 +17,9 @@ struct EstimateHost {
 // The derived quantities `sift check` prints above the resolved case.
 std::string case_summary(const Case& c, EstimateHost host = {});
 
-// The DEM's work and wall time on the measured host class (2 cores, AVX-512): steps and neighbour-list builds counted,
-// at measured costs (docs/performance.md, "What sift check estimates").
+// The DEM's work and wall time on the measured host class (2 cores, AVX-512): steps and
+// neighbour-list builds counted, at measured costs (docs/performance.md, "What sift check
+// estimates").
 struct DemWork {
   double steps = 0, builds = 0, seconds = 0;
 };
