@@ -23,8 +23,8 @@ add_compile_options(-Wall -Wextra)
 add_compile_options(-fno-math-errno)
 # Nothing here enables floating-point traps either. While GCC must honour them it will not
 # if-convert a square root, division or product under a branch without masked instructions:
-# with AVX-512 (masks) the contact law vectorised, with AVX2 (Zen 3) it ran scalar, 2.6x slower
-# per step (docs/performance.md, 2026-12-17).
+# with AVX-512 (masks) the contact law vectorised, with AVX2 (Zen 3) it ran scalar: the whole
+# step 1.29x slower on one thread (docs/performance.md, 2026-12-17).
 add_compile_options(-fno-trapping-math)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 if(SIFT_NATIVE)

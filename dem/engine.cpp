@@ -447,10 +447,18 @@ void Engine::advance_impl(long long n) {
 #pragma omp parallel num_threads(threads_) if (threads_ > 1)
   {
     const int t = omp_get_thread_num();
+    // The barrier and the row ranges need the team that was asked for; OpenMP may give fewer
+    // (OMP_DYNAMIC, OMP_THREAD_LIMIT, a nested region). Every thread sees the same team size,
+    // so all skip the steps alike.
+    const int team = omp_get_num_threads();
+    if (team != threads_ && t == 0)
+      error = std::make_exception_ptr(std::runtime_error(fmt::format(
+          "dem::Engine: OpenMP started {} of the {} threads asked (OMP_DYNAMIC, OMP_THREAD_LIMIT "
+          "or a nested parallel region?)", team, threads_)));
     // Every thread keeps the detector's state from the same shared values, so all take the
     // same branch; thread 0 writes it back.
     OverlapWatch watch = watch_;
-    for (long long s = 0; s < n; ++s) {
+    for (long long s = 0; s < n && team == threads_; ++s) {
       const long long step = step0 + s + 1;  // the step the drifted positions belong to
       const FlowReference::Bound bound = flow_.bound;  // thread 0 may rebuild below
       const double tau = static_cast<double>(step - bound.step) * dt_;

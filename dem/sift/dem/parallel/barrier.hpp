@@ -1,5 +1,6 @@
 #pragma once
-// A barrier for the threads of one parallel region: it spins, then spins and yields, and only
+// A barrier for the threads of one parallel region, whose team must have exactly `threads`
+// threads (Engine::advance_impl checks): it spins, then spins and yields, and only
 // after yield_time sleeps (futex via C++20 atomic wait).
 //
 // Why not sleep early: on a virtual machine a thread that sleeps lets its vCPU halt, and waking
@@ -10,8 +11,9 @@
 // keeps its vCPU busy gives 1.1e7 (docs/performance.md, 2026-12-17).
 // Why yield: a waiter that only spins holds its core. Where another process's threads want the
 // cores too (two 2-thread runs on 2 cores), the late thread may be waiting for exactly that
-// core: pure spinning cut such a pair of runs to 1.4e6 each. Yielding hands the core over when
-// someone else is runnable and costs a system call when no one is: 5.5e6 each for the pair.
+// core: pure spinning cut such a pair of runs to 1.2-1.5e6 each. Yielding hands the core over
+// when someone else is runnable and costs a system call when no one is: 5.0-5.6e6 each for the
+// pair, 12% below sleeping.
 #include <atomic>
 #include <chrono>
 #include <thread>
@@ -56,10 +58,13 @@ class Barrier {
   }
 
  private:
-  static constexpr int spin_pauses = 2000;       // microseconds: most waits end here
+  // Some tens of microseconds on x86, where most waits end; elsewhere PAUSE is a no-op and the
+  // waiter goes almost at once to the yields.
+  static constexpr int spin_pauses = 2000;
   static constexpr int pauses_per_yield = 256;   // 64 and 1024 measured alike
   // Longer than the waits a busy vCPU sees (2 ms was too short on the Zen 3 guest: 0.8-1.0e7);
-  // a wait this long means the other thread is not coming soon, and sleeping costs nothing.
+  // a wait this long means the other thread is not coming soon, and the late wake-up of a
+  // sleeper is small beside it.
   static constexpr std::chrono::milliseconds yield_time{10};
   const int threads_;
   std::atomic<int> count_{0};
