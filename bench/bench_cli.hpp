@@ -65,4 +65,29 @@ inline std::string load_average() {
   return one.empty() ? "?" : one;
 }
 
+// The host in a few words, for the tables: the CPU's model, family and model numbers, its
+// widest SIMD (the DEM's loops run at half width without AVX-512) and the CPUs it has.
+// Numbers from two hosts do not compare; the tables say which one they come from.
+inline std::string host_description() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line, name = "unknown CPU", family = "?", model = "?", simd = "no AVX2";
+  int cpus = 0;
+  auto value = [](const std::string& l) {
+    const auto c = l.find(':');
+    return c == std::string::npos ? std::string() : l.substr(l.find_first_not_of(' ', c + 1));
+  };
+  while (std::getline(in, line)) {
+    if (line.rfind("processor", 0) == 0) ++cpus;
+    if (cpus != 1) continue;  // the first CPU's fields stand for all
+    if (line.rfind("model name", 0) == 0) name = value(line);
+    else if (line.rfind("cpu family", 0) == 0) family = value(line);
+    else if (line.rfind("model", 0) == 0) model = value(line);
+    else if (line.rfind("flags", 0) == 0)
+      simd = line.find(" avx512f") != std::string::npos ? "AVX-512"
+             : line.find(" avx2") != std::string::npos ? "AVX2, no AVX-512"
+                                                       : "no AVX2";
+  }
+  return fmt::format("{} (family {}, model {}), {}, {} CPUs", name, family, model, simd, cpus);
+}
+
 }  // namespace sift::bench

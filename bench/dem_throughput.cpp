@@ -167,9 +167,8 @@ int main(int argc, char** argv) {
       std::to_string(runs) + " runs, interleaved" + (quick ? " (--quick)" : "") +
       ". paper_x4 is the same packing copied 4x along x; paper_soft the same packing with "
       "t_c = 4e-4 s (0.0511) and dt = t_c/50 (cases/paper-r1.5-soft.toml)." + from_note +
-      " Shared 2-core "
-      "machine, 1-minute load "
-      "average at the end " + sift::bench::load_average() +
+      " Host: " + sift::bench::host_description() + ", shared; 1-minute load average at the end " +
+      sift::bench::load_average() +
       ". Reference: LIGGGHTS 1.20e7 (1 core), 2.56e7 (2 cores) on the paper scene.\n\n"
       "| scene | threads | contacts recorded | particles | steps | median s | particle-steps/s |\n"
       "|---|---|---|---|---|---|---|\n";

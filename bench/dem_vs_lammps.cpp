@@ -86,8 +86,8 @@ int main(int argc, char** argv) {
     deck << coupling::lammps::input_deck(paper, scene, seg);
   }
   const std::regex loop_time(R"(Loop time of ([0-9.eE+-]+) on)");
-  fmt::print("# {}: {} particles, {} steps per run, median of {} runs, load {}\n", what, particles,
-             steps, runs, sift::bench::load_average());
+  fmt::print("# {}: {} particles, {} steps per run, median of {} runs, load {}; host: {}\n", what,
+             particles, steps, runs, sift::bench::load_average(), sift::bench::host_description());
   fmt::print("| workers | sift [particle-steps/s] | LAMMPS [particle-steps/s] | sift / LAMMPS |\n"
              "|---|---|---|---|\n");
   for (int workers : {1, 2}) {
