@@ -308,17 +308,31 @@ void Engine::ghost_phase(int t) {
 template <bool Record>
 void Engine::compute_forces() {
   double worst = -HUGE_VAL;
+  int team = threads_;
 #pragma omp parallel num_threads(threads_) if (threads_ > 1) reduction(max : worst)
   {
     const int t = omp_get_thread_num();
-    worst = std::max(worst, force_phase<Record>(t, 0.0));
+    if (t == 0) team = omp_get_num_threads();
+    if (omp_get_num_threads() == threads_) {
+      worst = std::max(worst, force_phase<Record>(t, 0.0));
 #pragma omp barrier
-    ghost_phase(t);
+      ghost_phase(t);
+    }
   }
+  if (team != threads_) std::rethrow_exception(team_error(team));
   recorded_ = Record;
   watch_.growth = 0;  // a lone evaluation continues no growth
   if (watch_.observe(worst) == OverlapWatch::Verdict::above_limit)
     throw_overlap(OverlapWatch::Verdict::above_limit);
+}
+
+// The row ranges and the barrier need the team that was asked for; OpenMP may start fewer
+// (OMP_DYNAMIC, OMP_THREAD_LIMIT, a nested region). Every thread of a region sees the same team
+// size, so all skip the work alike and the region ends with this error.
+std::exception_ptr Engine::team_error(int team) const {
+  return std::make_exception_ptr(std::runtime_error(fmt::format(
+      "dem::Engine: OpenMP started {} of the {} threads asked (OMP_DYNAMIC, OMP_THREAD_LIMIT or "
+      "a nested parallel region?)", team, threads_)));
 }
 
 void Engine::throw_overlap(OverlapWatch::Verdict why) const {
@@ -447,14 +461,9 @@ void Engine::advance_impl(long long n) {
 #pragma omp parallel num_threads(threads_) if (threads_ > 1)
   {
     const int t = omp_get_thread_num();
-    // The barrier and the row ranges need the team that was asked for; OpenMP may give fewer
-    // (OMP_DYNAMIC, OMP_THREAD_LIMIT, a nested region). Every thread sees the same team size,
-    // so all skip the steps alike.
+    // A smaller team than asked skips the steps (team_error).
     const int team = omp_get_num_threads();
-    if (team != threads_ && t == 0)
-      error = std::make_exception_ptr(std::runtime_error(fmt::format(
-          "dem::Engine: OpenMP started {} of the {} threads asked (OMP_DYNAMIC, OMP_THREAD_LIMIT "
-          "or a nested parallel region?)", team, threads_)));
+    if (team != threads_ && t == 0) error = team_error(team);
     // Every thread keeps the detector's state from the same shared values, so all take the
     // same branch; thread 0 writes it back.
     OverlapWatch watch = watch_;

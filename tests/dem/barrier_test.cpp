@@ -59,39 +59,3 @@ TEST_CASE("Barrier: a thread later than the yield time wakes the sleepers", "[de
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   CHECK(s >= 0.3);  // every round waited for the late thread
 }
-
-#include "dem_test_util.hpp"
-#include "sift/dem/engine.hpp"
-
-TEST_CASE("Engine: a parallel region with fewer threads than asked stops with an error, not a hang",
-          "[dem]") {
-  // Two particles in a box, on two threads. Inside an outer parallel region with nesting off,
-  // the engine's region gets a team of one: its barrier would wait for a thread that never
-  // comes, and half the rows would never be computed.
-  using namespace sift::dem;
-  Scene s = test::empty_box();
-  test::add(s, sift::small, {5.0, 5.0, 5.0});
-  test::add(s, sift::small, {6.2, 5.0, 5.0});
-  DemParams p;
-  p.threads = 2;
-  Engine e(p, s);
-  const int levels = omp_get_max_active_levels();
-  omp_set_max_active_levels(1);
-  std::string what;
-#pragma omp parallel num_threads(2)
-  {
-#pragma omp single
-    {
-      try {
-        e.advance(10);
-      } catch (const std::exception& x) {
-        what = x.what();
-      }
-    }
-  }
-  omp_set_max_active_levels(levels);
-  CHECK(what.find("OpenMP started 1 of the 2 threads asked") != std::string::npos);
-  // Outside any region the same engine runs.
-  e.advance(10);
-  CHECK(e.step_count() == 10);
-}

@@ -26,6 +26,7 @@
 #include "sift/error.hpp"
 
 #include <Eigen/Core>
+#include <exception>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -168,6 +169,8 @@ class Engine {
   double force_phase(int thread, double spring_dt);
   void ghost_phase(int thread);
   void check_state(double worst_move) const;
+  // The error of a parallel region whose team has `team` threads instead of threads_.
+  std::exception_ptr team_error(int team) const;
   void check_energy();
   // Throws the SimulationError of a detected blow-up, naming the pair with the largest overlap.
   [[noreturn]] void throw_overlap(OverlapWatch::Verdict why) const;
