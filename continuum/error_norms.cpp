@@ -13,7 +13,8 @@ ErrorNorms error_norms(std::span<const double> phi, std::span<const double> phi_
   for (std::size_t i = 0; i < phi.size(); ++i) {
     const double d = std::abs(phi[i] - phi_exact[i]);
     e.l1 += d;
-    e.linf = std::max(e.linf, d);
+    // A NaN difference wins and stays (std::max would drop it).
+    if (!std::isnan(e.linf) && !(d <= e.linf)) e.linf = d;
   }
   e.l1 /= static_cast<double>(phi.size());
   return e;

@@ -27,6 +27,10 @@ std::vector<double> resolved_output_times(const PdeParams& params) {
 
 Integrator resolved_integrator(const PdeParams& params) {
   const SegregationRhs rhs(params);
+  // Central fluxes have no dissipation of their own: without diffusion they oscillate without
+  // bound (the solution leaves [0, 1], then turns NaN).
+  if (params.scheme == Scheme::central && !rhs.has_diffusion())
+    throw std::invalid_argument("pde: the central scheme needs diffusion (D > 0)");
   if (params.scheme == Scheme::central4) {
     // Unlimited fourth-order fluxes: for resolved diffusive solutions, with the implicit BDF.
     if (!rhs.has_diffusion())

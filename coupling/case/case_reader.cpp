@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -11,6 +13,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "sift/cg/accumulator.hpp"
 #include "sift/coupling/case/case_schema.hpp"
 #include "sift/dem/scene/chute_scene.hpp"
 #include "sift/coupling/case/profile_file.hpp"
@@ -219,7 +222,12 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where) {
     d.n_large = static_cast<int>(std::lround(d.n_small / std::pow(d.size_ratio, 3)));
   if (d.n_small + d.n_large < 1) check.fail("dem.n_small", "no flowing particles", ">= 1 in all");
 
-  if (!c.time_step_rule.empty()) d.time_step = d.contact_time / std::stod(c.time_step_rule.substr(3));
+  // strtod, not stod: the schema accepted N as strtod read it, and stod throws on a subnormal.
+  if (!c.time_step_rule.empty())
+    d.time_step = d.contact_time / std::strtod(c.time_step_rule.c_str() + 3, nullptr);
+  if (!(d.time_step > 0) || !std::isfinite(d.time_step))
+    check.fail("dem.time_step", "not a finite step (contact_time / N overflows)",
+               "> 0, or \"tc/N\" with N >= 10");
   if (d.time_step > d.contact_time / 10 * (1 + eps) && !d.allow_large_time_step)
     check.fail("dem.time_step", fmt::format("larger than contact_time/10 = {}",
                                             c.units.to_user(d.contact_time / 10, Dim::time)),
@@ -268,18 +276,30 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where) {
   if (cg.dz > cg.width) check.fail("cg.dz", "coarser than the kernel width", "<= cg.width");
   {
     // The profiles span the packing's height (loose fill at its largest) plus the base and two
-    // kernel cutoffs; every window keeps every field on every node.
+    // kernel cutoffs; every window keeps its blocks' sums and fields on every node (all of
+    // them, to the end of the run), and the overlap record one value per window length.
     const double v_flow = (d.n_small + d.n_large * std::pow(d.size_ratio, 3)) * M_PI / 6.0;
     const double height = v_flow / (d.fill_fraction * d.length * d.width) + d.base_layers +
                           d.size_ratio + 6 * cg.width;
     const double nodes = height / cg.dz;
     const double windows = (cg.windows.stop - cg.windows.start) / cg.windows.length + 2;
-    if (!(nodes * windows <= c.limits.max_profile_values))
-      check.fail(nodes > windows ? "cg.dz" : "cg.windows.length",
-                 fmt::format("about {:.3g} profile nodes x {:.3g} windows = {:.3g} values per "
-                             "field, more than limits.max_profile_values = {:.3g}",
-                             nodes, windows, nodes * windows, c.limits.max_profile_values),
-                 "a coarser cg.dz or longer windows, or raise limits.max_profile_values");
+    const double per = cg::held_values_per_node_window(cg.blocks);
+    const double intervals = d.t_end / cg.windows.length;
+    const double values = nodes * windows * per + intervals;
+    if (!(values <= c.limits.max_profile_values)) {
+      const char* key = nodes * windows * per < intervals ? "cg.windows.length"
+                        : cg.blocks > std::max(nodes, windows) ? "cg.blocks"
+                        : nodes > windows                      ? "cg.dz"
+                                                               : "cg.windows.length";
+      check.fail(key,
+                 fmt::format("about {:.3g} profile nodes x {:.3g} windows x {:.4g} values "
+                             "({} blocks) + {:.3g} overlap intervals = {:.3g} values ({:.3g} GB) "
+                             "held in memory, more than limits.max_profile_values = {:.3g}",
+                             nodes, windows, per, cg.blocks, intervals, values, values * 8e-9,
+                             c.limits.max_profile_values),
+                 "a coarser cg.dz, longer windows or fewer cg.blocks, or raise "
+                 "limits.max_profile_values");
+    }
   }
   if (cg.sample_interval < d.time_step * (1 - eps))
     check.fail("cg.sample_interval", "shorter than the time step", ">= dem.time_step");
@@ -346,6 +366,11 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where) {
       check.fail("pde.diffusivity", "central4 needs diffusion",
                  "> 0 (or pde.diffusivity_file) with pde.scheme = \"central4\"");
   }
+  // Central fluxes have no dissipation of their own: without diffusion (cell Peclet number
+  // infinite) they oscillate without bound and the solution leaves [0, 1], then turns NaN.
+  if (p.scheme == continuum::Scheme::central && !(p.D > 0) && c.pde_D_file.empty())
+    check.fail("pde.diffusivity", "central fluxes without diffusion are unstable",
+               "> 0 (or pde.diffusivity_file) with pde.scheme = \"central\", or another scheme");
   const bool profile = p.initial.kind == continuum::InitialKind::profile;
   if (profile && c.pde_initial_file.empty())
     check.fail("pde.initial.kind", "a profile needs pde.initial.file", "set pde.initial.file");
@@ -470,6 +495,11 @@ std::string format_case(const Case& c) {
     }
     const std::string value = spec.get(c);
     if (spec.type == "string" && value == "\"\"") continue;  // unset optional file
+    if (spec.default_by_subcommand && !c.is_given(spec.key)) {
+      out += fmt::format("# {}: not given: {}\n", spec.key.substr(t.size() + 1),
+                         spec.default_override);
+      continue;
+    }
     out += fmt::format("{} = {}\n", spec.key.substr(t.size() + 1), value);
   }
   return out;

@@ -167,7 +167,9 @@ KeySpec integer(std::string key, std::function<Int&(Case&)> ref, long long lo, l
                                                                const SourceRef& src) {
     auto v = node.value_exact<std::int64_t>();
     if (!v) fail(key, src, node, "expected an integer", allowed);
-    if (*v < lo || *v > hi) fail(key, src, node, "out of range", allowed);
+    // ">= lo" hides the upper end where it is the 32-bit limit: name it when it is passed.
+    if (*v > hi) fail(key, src, node, fmt::format("out of range (at most {})", hi), allowed);
+    if (*v < lo) fail(key, src, node, "out of range", allowed);
     ref(c) = static_cast<Int>(*v);
   };
   s.get = [ref](const Case& c) { return fmt::format("{}", ref(const_cast<Case&>(c))); };
@@ -443,12 +445,15 @@ std::vector<KeySpec> build_schema() {
                      "length of each transient window [t, t + length]; windows start every length"));
 
   k.push_back(number("pde.q", Dim::velocity, [](Case& c) -> double& { return c.pde.q; },
-                     non_negative(), "segregation rate q (from the DEM in `sift run` unless given)"));
+                     non_negative(),
+                     "segregation rate q of `sift pde` (`sift run` takes q from the DEM, by "
+                     "verify.q_route)"));
   k.push_back(number("pde.diffusivity", Dim::diffusivity,
                      [](Case& c) -> double& { return c.pde.D; }, non_negative(),
-                     "diffusivity D (0: hyperbolic Gray-Thornton limit)"));
+                     "diffusivity D of `sift pde` (0: hyperbolic Gray-Thornton limit; `sift run` "
+                     "fits D)"));
   k.push_back(number("pde.depth", Dim::length, [](Case& c) -> double& { return c.pde.h; },
-                     positive(), "flow depth h (from the DEM in `sift run` unless given)"));
+                     positive(), "flow depth h of `sift pde` (`sift run` measures h in the DEM)"));
   k.push_back(string_key("pde.q_file", [](Case& c) -> std::string& { return c.pde_q_file; },
                          "a file of two columns z q(z), z covering [0, depth]",
                          "optional q(z) profile (replaces pde.q)"));
@@ -458,6 +463,8 @@ std::vector<KeySpec> build_schema() {
                          "optional D(z) profile (replaces pde.diffusivity)"));
   k.push_back(integer<int>("pde.cells", [](Case& c) -> int& { return c.pde.cells; }, 3, 1000000,
                       "finite-volume cells"));
+  k.back().default_override = "200 in sift pde, 100 in sift run (the comparison grid)";
+  k.back().default_by_subcommand = true;
   k.push_back(number("pde.t_end", Dim::time, [](Case& c) -> double& { return c.pde.t_end; },
                      positive(), "end time of `sift pde`"));
   k.push_back(number_list("pde.output_times", Dim::time,
@@ -529,7 +536,8 @@ std::vector<KeySpec> build_schema() {
                      "refuse a run of more particle-steps (particles x t_end / time_step)"));
   k.push_back(number("limits.max_profile_values", Dim::none,
                      [](Case& c) -> double& { return c.limits.max_profile_values; }, positive(),
-                     "refuse more coarse-graining windows x profile nodes"));
+                     "refuse a coarse-graining that holds more values in memory (8 bytes each: "
+                     "windows x profile nodes x (156 cg.blocks + 230), and the overlap record)"));
 
   k.push_back(number("verify.l1_max", Dim::none, [](Case& c) -> double& { return c.verify.l1_max; },
                      positive(), "largest window-mean L1 distance of DEM and PDE phi_l profiles"));

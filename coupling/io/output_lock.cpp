@@ -113,6 +113,14 @@ void check_output_file(const std::string& path, const std::string& what) {
   if (::access(parent.c_str(), W_OK | X_OK) != 0)
     throw IoError(path, "", fmt::format("{}: cannot write into the folder {}: {}", what,
                                         parent.string(), std::strerror(errno)));
+  // A name the file system refuses would otherwise surface only when the file is made, after
+  // the work (the checkpoint's temporary name is the longest).
+  const long name_max = ::pathconf(parent.c_str(), _PC_NAME_MAX);
+  const std::size_t name = fs::path(path).filename().string().size();
+  if (name_max > 0 && name > static_cast<std::size_t>(name_max))
+    throw IoError(path, "", fmt::format("{}: the file name is {} bytes, longer than the {} this "
+                                        "file system allows; give a shorter -o",
+                                        what, name, name_max));
 }
 
 void check_output_dir(const std::string& path, const std::string& what) {

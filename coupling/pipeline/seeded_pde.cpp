@@ -32,9 +32,11 @@ continuum::PdeParams seeded_pde(const Case& c, double q, double D, double h,
   p.atol = c.pde.atol;
   // Every numerical setting of the case's [pde] (sift pde honours them all; so must sift run).
   p.scheme = c.pde.scheme;
-  // central4 needs diffusion; a fit that did not converge leaves D = 0, and the comparison must
-  // still be made (with the bounded default scheme) rather than lose the run.
-  if (p.scheme == continuum::Scheme::central4 && !(D > 0)) p.scheme = continuum::Scheme::godunov_muscl;
+  // central and central4 need diffusion; a fit that did not converge leaves D = 0, and the
+  // comparison must still be made (with the bounded default scheme) rather than lose the run.
+  if ((p.scheme == continuum::Scheme::central4 || p.scheme == continuum::Scheme::central) &&
+      !(D > 0))
+    p.scheme = continuum::Scheme::godunov_muscl;
   p.limiter = c.pde.limiter;
   p.integrator = c.pde.integrator;
   p.cfl = c.pde.cfl;

@@ -74,7 +74,15 @@ void save(const std::string& path, const Case& c, const dem::Engine& engine,
   write_checkpoint(path, engine.save_state(), format_case(c), [&](const h5::Group& root) {
     acc.save(root.require_group("cg_accumulator"));
     root.set_attr("next_frame", static_cast<std::int64_t>(loop.next_frame));
-    root.write("peak_overlap", loop.overlap.peak);
+    // The engine's running peak of the interval in progress is not part of dem::State (a
+    // restore clears it): folded into that interval's entry, or a resumed run would lose the
+    // steps of the interval before the checkpoint.
+    std::vector<double> peak = loop.overlap.peak;
+    if (!peak.empty()) {
+      double& p = peak[loop.overlap.bin(engine.time())];
+      p = std::max(p, engine.peak_overlap());
+    }
+    root.write("peak_overlap", peak);
     root.set_attr("dem_wall_s", loop.wall());
   });
 }
@@ -125,9 +133,11 @@ std::string without_lines(const std::string& text, Drop drop) {
   return out;
 }
 
-std::string without_thread_counts(const std::string& case_text) {
-  return without_lines(case_text,
-                       [](std::string_view line) { return line.starts_with("threads = "); });
+// Also without comments (format_case's notes on keys that were not given): no parameters.
+std::string without_threads_and_comments(const std::string& case_text) {
+  return without_lines(case_text, [](std::string_view line) {
+    return line.starts_with("threads = ") || line.starts_with("#");
+  });
 }
 
 // Keys that format_case writes since a later version: a checkpoint's case without the key's line
@@ -142,9 +152,21 @@ std::string without_keys_added_since(const std::string& stored_case, const std::
   return without_lines(now, [&](std::string_view line) { return line == lever; });
 }
 
-void refuse_changed_case(const std::string& stored_case, const Case& c, const std::string& ckpt) {
+// Lines that format_case wrote before a later version and writes no more: a checkpoint's case
+// with such a line was made with the behaviour the line's absence keeps. pde.cells (2026-12-17):
+// written with its default 200 whether given or not, so a present case that does not give it
+// matches a stored `cells = 200` (no other key of format_case's output is named so). An old run
+// that gave pde.cells = 200 itself resumes as if it had not: its PDE then uses 100 cells.
+std::string without_keys_dropped_since(const std::string& stored_case, const Case& c) {
+  if (c.is_given("pde.cells")) return stored_case;
+  const std::string cells = fmt::format("cells = {}\n", Case{}.pde.cells);
+  return without_lines(stored_case, [&](std::string_view line) { return line == cells; });
+}
+
+void refuse_changed_case(const std::string& stored_text, const Case& c, const std::string& ckpt) {
+  const std::string stored_case = without_keys_dropped_since(stored_text, c);
   if (const std::string now = without_keys_added_since(stored_case, format_case(c), c);
-      without_thread_counts(stored_case) != without_thread_counts(now)) {
+      without_threads_and_comments(stored_case) != without_threads_and_comments(now)) {
     const std::string changes = case_changes(stored_case, now);
     throw ConfigError(c.path, 0, "", "",
                       fmt::format("the case differs from the one the checkpoint {} was made "
@@ -296,16 +318,36 @@ CaseResult run_case(const Case& c, const RunCaseOptions& o) {
   const std::string ckpt = checkpoint_path(o.output);
   // Every output path is checked before the DEM starts, not found wrong after it.
   check_output_file(o.output, "-o");
-  check_output_file(ckpt, "the checkpoint");
-  if (c.output.frames_interval > 0) {
-    std::string xdmf_path = o.output;
-    if (xdmf_path.ends_with(".h5")) xdmf_path.resize(xdmf_path.size() - 3);
-    check_output_file(xdmf_path + ".xdmf", "the XDMF file beside -o");
+  check_output_file(o.output + ".partial", "the partial file beside -o");
+  check_output_file(o.output + ".lock", "the lock file beside -o");
+  check_output_file(ckpt + ".tmp", "the checkpoint's temporary file");
+  std::string xdmf_path = o.output;
+  if (xdmf_path.ends_with(".h5")) xdmf_path.resize(xdmf_path.size() - 3);
+  xdmf_path += ".xdmf";
+  if (c.output.frames_interval > 0) check_output_file(xdmf_path, "the XDMF file beside -o");
+  const std::string report = o.report_dir.empty() ? report_dir_for(o.output) : o.report_dir;
+  check_output_dir(report, o.report_dir.empty() ? "the report folder" : "--report");
+  {
+    // The report folder is made after the run file: one of the run's own files there would
+    // fail only then.
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const auto same = [&](const std::string& a, const std::string& b) {
+      return fs::weakly_canonical(fs::absolute(a), ec) == fs::weakly_canonical(fs::absolute(b), ec);
+    };
+    for (const std::string& f : {o.output, o.output + ".partial", ckpt, xdmf_path})
+      if (same(report, f))
+        throw IoError(report, "", fmt::format("--report names {}, a file of this run; give "
+                                              "another folder", f));
   }
-  check_output_dir(o.report_dir.empty() ? report_dir_for(o.output) : o.report_dir,
-                   o.report_dir.empty() ? "the report folder" : "--report");
-  // One writer per output: locked before anything of an earlier run is read or truncated.
+  if (c.engine == DemEngine::lammps)
+    check_output_dir(lammps::work_dir_for(o.output), "LAMMPS's work folder beside -o");
+  // One writer per output: locked before anything of an earlier run is read or truncated. The
+  // side files (checkpoint, report, XDMF, LAMMPS's work folder) are named after OUT without its
+  // .h5, so `-o X.h5` and `-o X` share them: a second lock, on the checkpoint's name, keeps two
+  // such runs apart.
   OutputLock lock(o.output);
+  const OutputLock side_files_lock(ckpt);
   namespace fs = std::filesystem;
   const std::string partial = o.output + ".partial";
   if (o.resume && !fs::exists(ckpt))
@@ -379,13 +421,8 @@ CaseResult run_case(const Case& c, const RunCaseOptions& o) {
   write_compare_group(root, c, a);
   write_overlap_record(root, c, loop.overlap, windows);
   out.commit();
-  if (c.output.frames_interval > 0) {
-    std::string xdmf = o.output;
-    if (xdmf.size() > 3 && xdmf.substr(xdmf.size() - 3) == ".h5") xdmf.resize(xdmf.size() - 3);
-    write_xdmf(xdmf + ".xdmf", o.output);
-  }
+  if (c.output.frames_interval > 0) write_xdmf(xdmf_path, o.output);
 
-  const std::string report = o.report_dir.empty() ? report_dir_for(o.output) : o.report_dir;
   const std::string summary =
       summary_markdown(c, a, rec, o.output) + overlap_summary(c, loop.overlap, windows);
   write_report(report, summary, o.output, o.quiet, o.plots);

@@ -1,5 +1,8 @@
 #include "sift/coupling/workflows/solve_pde_case.hpp"
 
+#include <fmt/core.h>
+
+#include <cmath>
 #include <stdexcept>
 
 #include "sift/coupling/io/pde_output.hpp"
@@ -23,6 +26,14 @@ PdeResult solve_pde_case(const Case& c, const OutputOptions& o) {
     throw ConfigError(c.path, 0, "pde", "", e.what(), "");
   }
   progress.finish();
+  // No output that looks complete from a solve that went unstable.
+  for (int k = 0; k < r.solution.nt(); ++k)
+    for (double v : r.solution.row(k))
+      if (!std::isfinite(v))
+        throw std::runtime_error(fmt::format(
+            "the PDE solution is not finite at t = {:.6g} (pde.scheme, pde.cells and the "
+            "diffusivity make an unstable discretisation)",
+            c.units.to_user(r.solution.t[k], Dim::time)));
 
   r.exact = continuum::exact_solution_for(c.pde);
   if (r.exact) r.errors = continuum::errors_against(r.solution, *r.exact, c.pde.h);

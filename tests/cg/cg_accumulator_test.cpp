@@ -270,3 +270,44 @@ TEST_CASE("cg accumulator: a checkpoint restores the running sums exactly", "[cg
   }
   std::remove(path.c_str());
 }
+
+TEST_CASE("cg accumulator: the values it holds per node and window are those sift check bounds",
+          "[cg]") {
+  // held_values_per_node_window is what `sift check` multiplies by nodes and windows to refuse a
+  // coarse-graining that cannot fit in memory (limits.max_profile_values): here against the
+  // sizes of what an accumulator really keeps, every window's mean, errors and block fields,
+  // and the block sums of moments (until 2026-12-17 check counted one value per node and
+  // window, 1 900 times too few).
+  const CgParams p = window_params();
+  const Frame f = random_frame(26, 20, 2);
+  const ProfileGrid g = make_grid(p, f);
+  CgAccumulator acc(p, g);
+  for (int step = 0; step <= 450; ++step) {
+    const double t = 1e-3 * step;
+    if (!acc.wants(t)) continue;
+    Frame s = f;
+    s.t = t;
+    acc.add(s);
+  }
+  auto doubles = [](const CgFields& c) {
+    std::size_t n = c.z.size();
+    for_each_field(c, [&](const std::string&, int, const std::vector<double>& v) { n += v.size(); });
+    return n;
+  };
+  const std::size_t nz = static_cast<std::size_t>(g.nz);
+  const std::size_t sums = static_cast<std::size_t>(p.blocks) * Moments(g, false).data.size();
+  CHECK(Moments(g, false).data.size() == static_cast<std::size_t>(Moments::linear_channels) * nz);
+  int full = 0;
+  for (const auto& r : acc.results()) {
+    if (r.samples == 0) continue;
+    std::size_t held = doubles(r.mean) + doubles(r.se) + sums;
+    for (const auto& b : r.blocks) held += doubles(b);
+    CHECK(doubles(r.mean) == static_cast<std::size_t>(CgFields::values_per_node) * nz);
+    CHECK(static_cast<double>(held) <= held_values_per_node_window(p.blocks) * nz);
+    if (r.blocks_used == p.blocks) {
+      ++full;
+      CHECK(static_cast<double>(held) == held_values_per_node_window(p.blocks) * nz);
+    }
+  }
+  CHECK(full > 0);
+}

@@ -83,6 +83,21 @@ TEST_CASE("check and the PDE solver agree on the central4 scheme's preconditions
   CHECK_NOTHROW(sift::continuum::solve(sift::coupling::read_case(q, central4).pde));
 }
 
+TEST_CASE("check and the PDE solver agree that central fluxes need diffusion", "[cli][check]") {
+  const std::string h = case_path("pde-homogeneous.toml");
+  const std::string central = "pde.scheme=\"central\"";
+  const auto r = run_sift("check " + h + " --set " + central + " --set pde.diffusivity=0");
+  INFO(r.output);
+  CHECK(r.status == 2);
+  CHECK(r.output.find("key 'pde.diffusivity'") != std::string::npos);
+  // The solver's own refusal (read past the check by hand): without it the solution left [0, 1]
+  // by t = 1 and was NaN from t = 1.25, and sift pde wrote it with exit 0.
+  sift::continuum::PdeParams p = sift::coupling::read_case(h, {central, "pde.diffusivity=0.01"}).pde;
+  p.D = 0.0;
+  CHECK_THROWS_AS(sift::continuum::solve(p), std::invalid_argument);
+  CHECK(run_sift("check " + h + " --set " + central + " --set pde.diffusivity=0.01").status == 0);
+}
+
 TEST_CASE("check bounds the work and memory a case implies, and names the key that raises them",
           "[cli][check]") {
   const std::string q = case_path("quick.toml");
@@ -91,6 +106,7 @@ TEST_CASE("check bounds the work and memory a case implies, and names the key th
   } bad[] = {
       {"dem.time_step=\"tc/inf\"", "dem.time_step", "tc/N with a finite N"},
       {"dem.time_step=\"tc/1e308\"", "dem.time_step", "limits.max_particle_steps"},
+      {"dem.time_step=\"tc/1e-320\"", "dem.time_step", "not a finite step"},  // was: stod, exit 3
       {"cg.dz=1e-7", "cg.dz", "limits.max_profile_values"},
       {"dem.length=65536.5 --set dem.width=65536.5", "dem.length", "limits.max_particles"},
       {"dem.length=1e308", "dem.length", "limits.max_particles"},

@@ -170,6 +170,62 @@ TEST_CASE("an output lock held elsewhere refuses a second writer naming the hold
   fs::remove_all(dir);
 }
 
+// -o X.h5 and -o X write different run files but the same checkpoint, report and work folder
+// (their names drop .h5): a run holds the checkpoint's lock too. Until 2026-12-17 a second run
+// with -o X overwrote the checkpoint and report of a live run with -o X.h5.
+TEST_CASE("a run with the same side files as a live one is refused", "[output][lock]") {
+  using sift::coupling::OutputLock;
+  const fs::path dir = scratch_dir("side_lock");
+  const std::string live = (dir / "run.h5").string(), other = (dir / "run").string();
+  const OutputLock held(sift::coupling::checkpoint_path(live));  // as the live run holds it
+  const auto r = run_sift_within(60, "run " + case_path("quick.toml") + " -o " + other + " -q");
+  INFO(r.output);
+  CHECK(r.status == 2);
+  CHECK(has(r.output, (dir / "run.ckpt.h5").string() + ": is being written by another sift process"));
+  CHECK_FALSE(fs::exists(other + ".partial"));
+  CHECK_FALSE(fs::exists(dir / "run_report"));
+  fs::remove_all(dir);
+}
+
+// Paths that could only fail after the DEM are refused before it (exit 2, naming the path):
+// a side file's name too long for the file system, --report naming a file of the run itself,
+// and LAMMPS's work folder taken by a file. Before 2026-12-17 each ran the DEM (or part of it)
+// and then failed with a raw filesystem error, exit 3.
+TEST_CASE("side-file paths are checked before the run starts", "[output]") {
+  const fs::path dir = scratch_dir("side_paths");
+  const std::string quick = case_path("quick.toml");
+  {
+    // 244 + ".h5.partial" is a valid name (255 bytes); the checkpoint's temporary name
+    // (244 + ".ckpt.h5.tmp", 256 bytes) is not.
+    const std::string out = (dir / (std::string(244, 'n') + ".h5")).string();
+    const auto r = run_sift_within(60, "run " + quick + " -o " + out + " -q");
+    INFO(r.output);
+    CHECK(r.status == 2);
+    CHECK(has(r.output, "the checkpoint's temporary file: the file name is"));
+    CHECK(has(r.output, "longer than the"));
+    CHECK_FALSE(fs::exists(out + ".partial"));
+  }
+  {
+    const std::string out = (dir / "a.h5").string();
+    const auto r = run_sift_within(60, "run " + quick + " -o " + out + " --report " + out + " -q");
+    INFO(r.output);
+    CHECK(r.status == 2);
+    CHECK(has(r.output, "--report names " + out + ", a file of this run"));
+    CHECK_FALSE(fs::exists(out + ".partial"));
+  }
+  {
+    std::ofstream(dir / "o.lammps") << "not a folder";
+    const std::string out = (dir / "o.h5").string();
+    const auto r = run_command("SIFT_LMP=/bin/true " + std::string(SIFT_EXE) + " run " + quick +
+                               " -o " + out + " --set 'dem.engine=\"lammps\"' -q 2>&1");
+    INFO(r.output);
+    CHECK(r.status == 2);
+    CHECK(has(r.output, "LAMMPS's work folder beside -o names an existing file"));
+    CHECK_FALSE(fs::exists(out + ".partial"));
+  }
+  fs::remove_all(dir);
+}
+
 TEST_CASE("a refused resume names each changed key with both values", "[output][checkpoint]") {
   using namespace sift::coupling;
   const std::string quick = case_path("quick.toml");

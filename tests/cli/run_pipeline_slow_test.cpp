@@ -170,6 +170,12 @@ TEST_CASE("an interrupted run resumed from its checkpoint matches an uninterrupt
     const std::size_t at = stored.find(line);
     REQUIRE(at != std::string::npos);
     stored.erase(at, line.size());
+    // One made before 2026-12-17 holds pde.cells' default although the case did not give it
+    // (format_case wrote every key): it resumes as not given.
+    const std::size_t pde = stored.find("[pde]\n");
+    REQUIRE(pde != std::string::npos);
+    REQUIRE(stored.find("\ncells = ") == std::string::npos);
+    stored.insert(pde + 6, "cells = 200\n");
     c.root().set_attr("case_toml", stored);
   }
   const auto changed = run_sift("run " + case_path("quick.toml") + " -o " + b + opts +
@@ -192,8 +198,11 @@ TEST_CASE("an interrupted run resumed from its checkpoint matches an uninterrupt
     const double steps = d.attr_double("particle_steps_per_s") * wall / particles;
     CHECK(steps == Approx(160.0 / d.attr_double("dt")).epsilon(1e-6));
   }
+  // The overlap record too: the interval the interruption fell in keeps its peak from before
+  // the checkpoint.
   for (const char* obj : {"cg/rho_l", "cg/stress", "cg/beta_l", "cg/velocity_l", "fit/B",
-                          "dem/frames/000007/position", "dem/frames/000007/velocity"}) {
+                          "dem/frames/000007/position", "dem/frames/000007/velocity",
+                          "dem/max_overlap", "dem/window_max_overlap"}) {
     INFO(obj);
     CHECK(fa.root().read_double(obj) == fb.root().read_double(obj));  // bitwise
   }

@@ -5,6 +5,7 @@
 
 #include "sift/coupling/case/case_reader.hpp"
 #include "sift/coupling/case/case_schema.hpp"
+#include "sift/coupling/pipeline/seeded_pde.hpp"
 #include "sift/error.hpp"
 
 using sift::ConfigError;
@@ -53,6 +54,31 @@ TEST_CASE("resolved case text reads back to the same case", "[case]") {
     CHECK(b.dem.contact_time == a.dem.contact_time);
     CHECK(b.pde.initial.profile.value == a.pde.initial.profile.value);
   }
+}
+
+// The resolved text is what a checkpoint and a run file store, and what a resume or a
+// re-analysis (`sift cg RUN.h5`, a run of the stored case) reads: read back, it must do what the
+// case did, not only print the same. A default written as a value reads back as given, and
+// pde.cells given means another grid for sift run's PDE (100 cells unless given): until
+// 2026-12-17 a re-analysis from the stored text fitted its PDE on 200 cells.
+TEST_CASE("resolved case text reads back with the same grid for sift run's PDE", "[case]") {
+  using sift::coupling::seeded_pde;
+  const std::vector<double> phi0(100, 0.5), times{1.0};
+  for (const char* name : {"quick.toml", "paper-r1.5-soft.toml", "pde-inverse.toml"}) {
+    INFO(name);
+    const auto path = std::string(SIFT_SOURCE_DIR) + "/cases/" + name;
+    const auto a = read_case(path);
+    const auto b = read_case_text(format_case(a), path);
+    CHECK(b.is_given("pde.cells") == a.is_given("pde.cells"));
+    CHECK(seeded_pde(b, 0.01, 0.001, 1.0, phi0, times).cells ==
+          seeded_pde(a, 0.01, 0.001, 1.0, phi0, times).cells);
+  }
+  CHECK(seeded_pde(read_case_text("", "none.toml"), 0.01, 0.001, 1.0, phi0, times).cells == 100);
+  // Given, even with the default's value, it stays given.
+  const auto given = read_case_text("[pde]\ncells = 200\n", "given.toml");
+  const auto back = read_case_text(format_case(given), "given.toml");
+  CHECK(back.is_given("pde.cells"));
+  CHECK(seeded_pde(back, 0.01, 0.001, 1.0, phi0, times).cells == 200);
 }
 
 TEST_CASE("overrides (--set) are validated like the file", "[case]") {

@@ -44,6 +44,14 @@ struct CgWindowResult {
   std::vector<CgFields> blocks; // fields of each block with samples (for errors of fitted values)
 };
 
+// Doubles an accumulator holds per profile node and window by the end of a run: every block's
+// moment sums (kept for checkpoints) and fields (kept for the errors of fitted values), and the
+// window's mean and standard errors. What `sift check` bounds (limits.max_profile_values).
+constexpr double held_values_per_node_window(int blocks) {
+  return blocks * static_cast<double>(Moments::linear_channels + CgFields::values_per_node) +
+         2.0 * CgFields::values_per_node;
+}
+
 class CgAccumulator {
  public:
   // Grid from CgParams::z_min/z_max if set, else from the first frame added (make_grid).

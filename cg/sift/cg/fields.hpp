@@ -41,6 +41,9 @@ struct CgFields {
   ConstituentFields mixture;
   std::vector<double> diffusive_stress;   // nz x 3 x 3, sum_v rho^v (V^v - V) (x) (V^v - V)
 
+  // Doubles per node of all the above: z, three constituents of 35, the diffusive stress.
+  static constexpr int values_per_node = 1 + 3 * (1 + 1 + 3 + 9 + 9 + 9 + 3) + 9;
+
   std::size_t nz() const { return z.size(); }
 };
 

@@ -64,7 +64,7 @@ struct VerifyParams {
 struct LimitParams {
   double max_particles = 1e7;        // flowing + (estimated) base particles
   double max_particle_steps = 1e14;  // particles x time steps (the stiff paper case: 9e11)
-  double max_profile_values = 1e7;   // coarse-graining windows x profile nodes
+  double max_profile_values = 1e9;   // values the coarse-graining holds (8 bytes each: 8 GB)
 };
 
 // Which DEM runs the particles: sift's own engine (dem/), or LAMMPS driven through its input

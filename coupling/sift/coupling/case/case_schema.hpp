@@ -29,6 +29,11 @@ struct KeySpec {
   std::string unit;     // e.g. "d_s (m in SI cases)"
   std::string doc;
   std::string default_override;  // default text when it is derived from other keys
+  // The key's default depends on the subcommand (pde.cells: sift pde's grid, or sift run's
+  // comparison grid unless given). A resolved case text (format_case) then writes the key only
+  // where it was given: read back, a written default would be a given value, with the other
+  // meaning.
+  bool default_by_subcommand = false;
   std::function<void(Case&, const toml::node&, const SourceRef&)> set;
   std::function<std::string(const Case&)> get;  // TOML text of the value, in user units
 };
