@@ -11,6 +11,7 @@
 #include <map>
 #include <sstream>
 
+#include "sift/coupling/io/run_file.hpp"
 #include "sift/error.hpp"
 
 namespace sift::coupling {
@@ -29,9 +30,7 @@ std::vector<int> read_ints(const h5::Group& g, const std::string& name) {
 }  // namespace
 
 std::string checkpoint_path(const std::string& run_file_path) {
-  std::string p = run_file_path;
-  if (p.size() > 3 && p.substr(p.size() - 3) == ".h5") p.resize(p.size() - 3);
-  return p + ".ckpt.h5";
+  return beside_run_file(run_file_path, ".ckpt.h5");
 }
 
 void write_checkpoint_file(const std::string& path, const std::string& case_toml,

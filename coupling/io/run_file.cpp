@@ -67,6 +67,12 @@ void RunFile::commit() {
   committed_ = true;
 }
 
+std::string beside_run_file(const std::string& run_file, const std::string& suffix) {
+  std::string p = run_file;
+  if (p.size() > 3 && p.ends_with(".h5")) p.resize(p.size() - 3);
+  return p + suffix;
+}
+
 bool made_from_case(const std::string& path, const Case& c) {
   h5::File f(path, h5::File::Mode::read_only);
   const h5::Group root = f.root();

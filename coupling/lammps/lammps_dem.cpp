@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include "sift/coupling/case/case_reader.hpp"
+#include "sift/coupling/io/run_file.hpp"
 #include "sift/coupling/interop/frame_source.hpp"
 #include "sift/coupling/io/checkpoint.hpp"
 #include "sift/coupling/lammps/lammps_deck.hpp"
@@ -112,9 +113,7 @@ Progressed restore(const RunOptions& o, cg::CgAccumulator& acc, OverlapRecord& o
 }  // namespace
 
 std::string work_dir_for(const std::string& run_file) {
-  std::string p = run_file;
-  if (p.size() > 3 && p.substr(p.size() - 3) == ".h5") p.resize(p.size() - 3);
-  return p + ".lammps";
+  return beside_run_file(run_file, ".lammps");
 }
 
 std::string require_lmp() {

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "sift/coupling/io/plot_script.hpp"
+#include "sift/coupling/io/run_file.hpp"
 #include "sift/coupling/io/text_file.hpp"
 #include "sift/error.hpp"
 
@@ -165,9 +166,7 @@ void write_compare_group(const h5::Group& root, const Case& c, const Analysis& a
 }
 
 std::string report_dir_for(const std::string& run_file) {
-  std::string p = run_file;
-  if (p.size() > 3 && p.substr(p.size() - 3) == ".h5") p.resize(p.size() - 3);
-  return p + "_report";
+  return beside_run_file(run_file, "_report");
 }
 
 std::string summary_markdown(const Case& c, const Analysis& a, const DemRecord& dem,

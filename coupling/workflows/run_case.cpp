@@ -4,6 +4,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -11,8 +12,10 @@
 #include <filesystem>
 #include <limits>
 #include <string_view>
+#include <vector>
 
 #include "sift/coupling/case/case_reader.hpp"
+#include "sift/coupling/case/case_schema.hpp"
 #include "sift/coupling/io/cg_output.hpp"
 #include "sift/coupling/io/checkpoint.hpp"
 #include "sift/coupling/io/frames_writer.hpp"
@@ -152,15 +155,22 @@ std::string without_keys_added_since(const std::string& stored_case, const std::
   return without_lines(now, [&](std::string_view line) { return line == lever; });
 }
 
-// Lines that format_case wrote before a later version and writes no more: a checkpoint's case
-// with such a line was made with the behaviour the line's absence keeps. pde.cells (2026-12-17):
-// written with its default 200 whether given or not, so a present case that does not give it
-// matches a stored `cells = 200` (no other key of format_case's output is named so). An old run
-// that gave pde.cells = 200 itself resumes as if it had not: its PDE then uses 100 cells.
+// Lines that format_case wrote before a later version and writes no more: the keys whose
+// default depends on the subcommand (KeySpec::default_by_subcommand; pde.cells, 2026-12-17)
+// were written with their default whether given or not, so a present case that does not give
+// one matches a stored line holding its default (their names are unique among format_case's
+// keys). An old run that gave pde.cells = 200 itself resumes as if it had not: its PDE then
+// uses 100 cells.
 std::string without_keys_dropped_since(const std::string& stored_case, const Case& c) {
-  if (c.is_given("pde.cells")) return stored_case;
-  const std::string cells = fmt::format("cells = {}\n", Case{}.pde.cells);
-  return without_lines(stored_case, [&](std::string_view line) { return line == cells; });
+  std::vector<std::string> dropped;
+  const Case defaults;
+  for (const KeySpec& spec : case_schema())
+    if (spec.default_by_subcommand && !c.is_given(spec.key))
+      dropped.push_back(fmt::format("{} = {}\n", spec.key.substr(spec.key.rfind('.') + 1),
+                                    spec.get(defaults)));
+  return without_lines(stored_case, [&](std::string_view line) {
+    return std::find(dropped.begin(), dropped.end(), line) != dropped.end();
+  });
 }
 
 void refuse_changed_case(const std::string& stored_text, const Case& c, const std::string& ckpt) {
@@ -321,9 +331,7 @@ CaseResult run_case(const Case& c, const RunCaseOptions& o) {
   check_output_file(o.output + ".partial", "the partial file beside -o");
   check_output_file(o.output + ".lock", "the lock file beside -o");
   check_output_file(ckpt + ".tmp", "the checkpoint's temporary file");
-  std::string xdmf_path = o.output;
-  if (xdmf_path.ends_with(".h5")) xdmf_path.resize(xdmf_path.size() - 3);
-  xdmf_path += ".xdmf";
+  const std::string xdmf_path = beside_run_file(o.output, ".xdmf");
   if (c.output.frames_interval > 0) check_output_file(xdmf_path, "the XDMF file beside -o");
   const std::string report = o.report_dir.empty() ? report_dir_for(o.output) : o.report_dir;
   check_output_dir(report, o.report_dir.empty() ? "the report folder" : "--report");

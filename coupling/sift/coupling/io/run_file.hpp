@@ -11,6 +11,10 @@
 
 namespace sift::coupling {
 
+// A file or folder beside a run file, named after it without its .h5: OUT.h5 and OUT both give
+// OUT + suffix (the checkpoint, the report folder, the XDMF file, LAMMPS's work folder).
+std::string beside_run_file(const std::string& run_file, const std::string& suffix);
+
 class RunFile {
  public:
   // Refuses (IoError) to replace an existing `path` unless `force`. With `resume`, reopens the
