@@ -1,6 +1,7 @@
 #include "sift/dem/engine.hpp"
 
 #include "sift/dem/force/pair_loop.hpp"
+#include "sift/dem/integrate/step_stability.hpp"
 #include "sift/dem/integrate/velocity_verlet.hpp"
 #include "sift/dem/neighbor/spring_store.hpp"
 #include "sift/dem/parallel/barrier.hpp"
@@ -44,6 +45,13 @@ Engine::Engine(const DemParams& params, const Scene& scene)
           "time_step " + std::to_string(params.time_step) + " > contact_time/10 = " +
               std::to_string(params.contact_time / 10.0) +
               " (set allow_large_time_step to run anyway)");
+  if (!params.allow_large_time_step) {
+    const StepStability s = packing_step_stability(params);
+    require(s.stable, fmt::format("time_step {} is unstable for a dense packing's {} contact modes "
+                                  "(growth {:.3g}x per step; stable up to contact_time/{:.4g}; set "
+                                  "allow_large_time_step to run anyway)",
+                                  params.time_step, s.part, s.radius, 1.0 / s.max_step_fraction));
+  }
   require(params.size_ratio >= 1.0, "size_ratio must be >= 1");
   require(params.skin > 0.0, "skin must be > 0");
   require(params.threads >= 1, "threads must be >= 1");

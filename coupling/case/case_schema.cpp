@@ -412,7 +412,8 @@ std::vector<KeySpec> build_schema() {
                      "longest settling phase (not counted in t)"));
   k.push_back(boolean("dem.allow_large_time_step",
                       [](Case& c) -> bool& { return c.dem.allow_large_time_step; },
-                      "permit time_step > contact_time/10"));
+                      "permit a time step past the guards: time_step > contact_time/10, or one "
+                      "unstable for a dense packing's damped contact modes (docs/dem.md)"));
 
   k.push_back(choice<cg::KernelKind>("cg.kernel", [](Case& c) -> cg::KernelKind& { return c.cg.kernel; },
                                  {{"lucy", cg::KernelKind::lucy},

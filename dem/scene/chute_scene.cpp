@@ -2,6 +2,9 @@
 
 #include "sift/dem/box.hpp"
 #include "sift/dem/gravity.hpp"
+#include "sift/dem/integrate/step_stability.hpp"
+
+#include <fmt/core.h>
 
 #include <algorithm>
 #include <cmath>
@@ -97,6 +100,26 @@ std::vector<ScenePrecondition> check_chute_scene(const DemParams& p) {
     add("length", "box too short for the periodic neighbour search", "> 2 (d_l + 2 skin)", min_side);
   if (!(p.width > min_side))
     add("width", "box too narrow for the periodic neighbour search", "> 2 (d_l + 2 skin)", min_side);
+  // The step must be stable for a dense packing's stiffest damped modes, which strong damping
+  // (small restitution, large tangential damping) destabilises long before t_c/10 does;
+  // allow_large_time_step lifts this guard as it lifts t_c/10 (Engine).
+  if (!p.allow_large_time_step) {
+    const StepStability s = packing_step_stability(p);
+    if (!s.stable)
+      add("time_step",
+          fmt::format("the step is unstable for a dense packing's stiffest {} contact modes at "
+                      "restitution {:g}, tangential_stiffness_ratio {:g} and "
+                      "tangential_damping_ratio {:g}: they grow by {:.3g}x per step (a blow-up "
+                      "within a few contact times; integrate/step_stability.hpp)",
+                      s.part, p.restitution, p.tangential_stiffness_ratio,
+                      p.tangential_damping_ratio, s.radius),
+          s.max_step_fraction > 0.0
+              ? fmt::format("<= contact_time/{:.4g} with these contact parameters (\"tc/N\" with "
+                            "N >= {:.0f}), or a larger restitution or smaller tangential ratios, "
+                            "or allow_large_time_step = true to run anyway",
+                            1.0 / s.max_step_fraction, std::ceil(1.0 / s.max_step_fraction))
+              : std::string("a larger restitution or smaller tangential ratios"));
+  }
   return out;
 }
 

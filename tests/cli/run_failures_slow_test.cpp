@@ -54,3 +54,32 @@ TEST_CASE("a one-species run completes and reports the two-species fits as not a
   CHECK(f.root().open_group("dem").attr_int64("n_large") == 0);
   fs::remove_all(dir);
 }
+
+// The time-step guard for damped contacts (dem/integrate/step_stability.hpp) against the engine
+// on a whole chute: what check refuses blows up when forced, and the step it names runs.
+TEST_CASE("strongly damped contacts: check refuses the step that blows up and names one that "
+          "runs", "[slow][cli]") {
+  const fs::path dir = scratch_dir("run_damped");
+  const std::string short_run = " --set dem.restitution=3e-5 --set dem.t_end=20"
+                                " --set cg.steady_window=[10.0,20.0] --set cg.windows.stop=15.0"
+                                " --set cg.windows.length=5.0";
+  const std::string quick = case_path("quick.toml");
+  auto r = run_sift("check " + quick + short_run);
+  INFO(r.output);
+  REQUIRE(r.status == 2);
+  const auto at = r.output.find("\"tc/N\" with N >= ");
+  REQUIRE(at != std::string::npos);
+  const int n = std::stoi(r.output.substr(at + 17));
+  CHECK(n > 50);  // t_c/50 is refused
+  // Forced past the guard, t_c/50 blows up within a few units of time (measured: t = 4.8).
+  r = run_sift("run " + quick + " -q" + short_run + " --set dem.allow_large_time_step=true -o " +
+               (dir / "forced.h5").string());
+  CHECK(r.status == 3);
+  CHECK(r.output.find("blow-up") != std::string::npos);
+  // The step the guard names runs to the end.
+  r = run_sift("run " + quick + " -q" + short_run + " --set 'dem.time_step=\"tc/" + std::to_string(n) +
+               "\"' -o " + (dir / "named.h5").string());
+  CHECK((r.status == 0 || r.status == 1));  // 1: the verdict (20 time units do not segregate)
+  CHECK(fs::exists(dir / "named.h5"));
+  fs::remove_all(dir);
+}
