@@ -27,11 +27,16 @@ struct CommonOptions {
   bool quiet = false;
 };
 
+// -o "" would otherwise fall back to the default name, as if no -o had been given.
+const CLI::Validator non_empty_path(
+    [](std::string& s) { return s.empty() ? std::string("an empty path") : std::string(); }, "PATH");
+
 void add_case_options(CLI::App* cmd, CommonOptions& o, bool with_output) {
   cmd->add_option("CASE", o.case_path, "case file (TOML)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--set", o.sets, "override a case key: --set dotted.key=value (repeatable)");
   if (with_output) {
-    cmd->add_option("-o,--output", o.output, "run file to write (default: CASE name + .h5)");
+    cmd->add_option("-o,--output", o.output, "run file to write (default: CASE name + .h5)")
+        ->check(non_empty_path);
     cmd->add_flag("--force", o.force, "overwrite an existing output");
   }
   cmd->add_flag("-q,--quiet", o.quiet, "no progress output");
@@ -51,6 +56,12 @@ int main(int argc, char** argv) {
   CLI::App app{"sift: verify continuum segregation models against particle simulations"};
   app.set_version_flag("--version", std::string(sift::version) + " (" + sift::git_commit + ")");
   app.require_subcommand(1);
+  // Usage errors read like every other error (subcommands inherit this).
+  app.failure_message([](const CLI::App* a, const CLI::Error& e) {
+    const auto chosen = a->get_subcommands();  // the subcommand parsed so far, if any
+    const std::string cmd = chosen.empty() ? std::string("sift") : "sift " + chosen.front()->get_name();
+    return fmt::format("error: {} ({} --help)\n", e.what(), cmd);
+  });
 
   CommonOptions run_o, pde_o, check_o;
   int threads = 0, ranks = 0;
@@ -64,7 +75,8 @@ int main(int argc, char** argv) {
                                      "srun inside a Slurm allocation)")
       ->check(CLI::Range(1, 1 << 20));
   run->add_flag("--resume", resume, "continue an interrupted run from its checkpoint");
-  run->add_option("--report", report_dir, "report folder (default: OUTPUT name + _report)");
+  run->add_option("--report", report_dir, "report folder (default: OUTPUT name + _report)")
+      ->check(non_empty_path);
 
   auto* pde = app.add_subcommand("pde", "only the [pde] part, with exact-solution errors");
   add_case_options(pde, pde_o, true);
@@ -91,7 +103,8 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   cg->add_option("--set", cg_o.sets,
                  "override a key: --set cg.key=value (with --from also dem.* and interop.*)");
-  cg->add_option("-o,--output", cg_o.output, "run file to write (default: INPUT name + _cg.h5)");
+  cg->add_option("-o,--output", cg_o.output, "run file to write (default: INPUT name + _cg.h5)")
+      ->check(non_empty_path);
   cg->add_flag("--force", cg_o.force, "overwrite an existing output");
   cg->add_flag("-q,--quiet", cg_o.quiet, "no progress output");
 
@@ -106,7 +119,8 @@ int main(int argc, char** argv) {
   cross->add_option("--seeds", cross_o.seeds, "realisations per engine (dem.seed, seed + 1, ...)")
       ->check(CLI::Range(1, 1000));
   cross->add_option("--ranks", cross_o.ranks, "MPI ranks of each LAMMPS run")->check(CLI::Range(1, 1 << 20));
-  cross->add_option("-o,--output", cross_o.output_dir, "folder of the runs and the report (default: CASE name + _crosscheck)");
+  cross->add_option("-o,--output", cross_o.output_dir, "folder of the runs and the report (default: CASE name + _crosscheck)")
+      ->check(non_empty_path);
   cross->add_flag("--no-plots", cross_no_plots, "no PNG plots");
   cross->add_flag("-q,--quiet", cross_o.quiet, "no progress output");
 
@@ -115,7 +129,8 @@ int main(int argc, char** argv) {
   auto* sweep = app.add_subcommand("sweep", "a parameter study (under mpirun, spread over the ranks)");
   sweep->add_option("SWEEP", sweep_path, "sweep file (TOML)")->required()->check(CLI::ExistingFile);
   sweep->add_option("-o,--output", sweep_o.output_dir,
-                    "folder for the run files and the summary (default: SWEEP name + _sweep)");
+                    "folder for the run files and the summary (default: SWEEP name + _sweep)")
+      ->check(non_empty_path);
   sweep->add_option("--threads", sweep_o.threads, "OpenMP threads per rank (overrides threads_per_rank)")
       ->check(CLI::Range(1, 256));
   sweep->add_flag("--reports", sweep_o.reports, "draw every run's report plots too");
@@ -147,7 +162,7 @@ int main(int argc, char** argv) {
     if (*check) {
       if (list_keys) return keys_command(stdout);
       if (check_o.case_path.empty()) {
-        fmt::print(stderr, "sift check: a CASE file is required (or --keys)\n");
+        fmt::print(stderr, "error: sift check: a CASE file is required (or --keys)\n");
         return exit_usage;
       }
       return check_command(check_o.case_path, check_o.sets, stdout);
@@ -187,7 +202,7 @@ int main(int argc, char** argv) {
         return cg_from_command(foreign, oo, stdout);
       }
       if (cg_inputs.size() != 1 || !cg_contacts.empty() || !cg_config.empty()) {
-        fmt::print(stderr, "sift cg: one RUN file (--contacts and --config need --from)\n");
+        fmt::print(stderr, "error: sift cg: one RUN file (--contacts and --config need --from)\n");
         return exit_usage;
       }
       if (!std::filesystem::exists(cg_inputs.front())) {

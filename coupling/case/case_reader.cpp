@@ -43,13 +43,16 @@ std::string table_of(const std::string& key) {
   return dot == std::string::npos ? std::string() : key.substr(0, dot);
 }
 
-bool is_table_prefix(const std::string& path) {
+// The first schema key inside table `path` ("" if `path` is no table of the schema).
+std::string first_key_in(const std::string& path) {
   for (const auto& s : case_schema())
     if (s.key.size() > path.size() && s.key.compare(0, path.size(), path) == 0 &&
         s.key[path.size()] == '.')
-      return true;
-  return false;
+      return s.key;
+  return {};
 }
+
+bool is_table_prefix(const std::string& path) { return !first_key_in(path).empty(); }
 
 // One value to apply: from the file or from --set.
 struct Entry {
@@ -60,8 +63,13 @@ struct Entry {
 
 [[noreturn]] void unknown_key(const std::string& key, const SourceRef& src) {
   const std::string near = nearest_key(key);
-  throw ConfigError(src.file, src.line, key, "", fmt::format("unknown key (did you mean '{}'?)", near),
-                    "the keys listed by `sift check --keys`");
+  // A sweep's own top-level keys in a case: the file is a sweep, run by `sift sweep`.
+  const bool sweep_key = key == "axes" || key == "base" || key == "set" || key == "threads_per_rank";
+  const std::string problem = !near.empty() ? fmt::format("unknown key (did you mean '{}'?)", near)
+                              : sweep_key   ? std::string("unknown key (a sweep file? `sift sweep "
+                                                          "FILE` runs those)")
+                                            : std::string("unknown key");
+  throw ConfigError(src.file, src.line, key, "", problem, "the keys listed by `sift check --keys`");
 }
 
 // Walks the parsed file, rejecting keys the schema does not know, and collects the known ones.
@@ -76,7 +84,7 @@ void collect(const toml::table& table, const std::string& prefix, const std::str
       collect(*node.as_table(), key, file, out);
     } else if (is_table_prefix(key)) {
       throw ConfigError(file, src.line, key, node_text(node), "expected a table of keys",
-                        fmt::format("[{}] with keys such as '{}'", key, nearest_key(key + ".")));
+                        fmt::format("[{}] with keys such as '{}'", key, first_key_in(key)));
     } else {
       unknown_key(key, src);
     }
@@ -411,6 +419,9 @@ Case read(const toml::table& root, const std::string& name, const std::vector<st
   std::vector<Override> sets;
   for (const auto& arg : overrides) {
     Override o = parse_override(arg);
+    if (!find_key(o.key) && is_table_prefix(o.key))
+      throw ConfigError("--set", 0, o.key, "", "a table, not a value",
+                        fmt::format("--set {}.KEY=value, e.g. '{}'", o.key, first_key_in(o.key)));
     if (!find_key(o.key)) unknown_key(o.key, SourceRef{"--set", 0});
     sets.push_back(std::move(o));
   }
@@ -540,7 +551,8 @@ std::string nearest_key(const std::string& key) {
       best = s.key;
     }
   }
-  return best;
+  // More edits than a third of the name is a guess, not a typo: no suggestion.
+  return best_d <= std::max<std::size_t>(2, key.size() / 3) ? best : std::string();
 }
 
 }  // namespace sift::coupling

@@ -138,6 +138,18 @@ TEST_CASE("a --set value is one line and an unknown command is named", "[cli][ho
   CHECK(r.output.find("run, pde, check, cg, crosscheck, sweep") != std::string::npos);
 }
 
+TEST_CASE("usage errors say error:, and an empty -o is refused, not replaced by the default",
+          "[cli][hostile]") {
+  const std::string case_file = case_path("pde-homogeneous.toml");
+  require_refused(run_sift("check"), "error: sift check: a CASE file is required");
+  require_refused(run_sift("run"), "error: CASE is required");
+  require_refused(run_sift("check " + case_file + " --threads 2"), "error: The following argument");
+  // -o "" used to write ./pde-homogeneous_pde.h5 beside wherever sift was started.
+  require_refused(run_sift("pde " + case_file + " -q -o ''"), "error: --output: an empty path");
+  require_refused(run_sift("sweep " + case_path("size-ratio.sweep.toml") + " --dry-run -o ''"),
+                  "error: --output: an empty path");
+}
+
 TEST_CASE("interop: a directory given as a dump is named as such", "[cli][hostile][interop]") {
   const fs::path dir = scratch_dir("hostile_dumpdir");
   write(dir / "io.toml", "[interop]\nspecies = { \"1\" = \"small\" }\ntime_step = 0.001\n");

@@ -127,6 +127,33 @@ TEST_CASE("nearest key suggestions", "[case]") {
   CHECK(sift::coupling::nearest_key("dem.angel") == "dem.angle");
   CHECK(sift::coupling::nearest_key("pde.diffusion") == "pde.diffusivity");
   CHECK(sift::coupling::nearest_key("cg.widht") == "cg.width");
+  // Far from every key: no guess (these suggested 'pde.q').
+  CHECK(sift::coupling::nearest_key("axes").empty());
+  CHECK(sift::coupling::nearest_key("dem.").empty());
+  // A table where a value belongs names a key of that table; a sweep's keys point to sift sweep.
+  for (const char* text : {"dem = 5\n", "[[dem]]\nangle = 25.0\n"}) {
+    try {
+      sift::coupling::read_case_text(text, "t.toml");
+      FAIL("accepted " << text);
+    } catch (const sift::ConfigError& e) {
+      const std::string what = e.what();
+      INFO(what);
+      CHECK(what.find("pde.q") == std::string::npos);
+      CHECK(what.find("[dem] with keys such as 'dem.") != std::string::npos);
+    }
+  }
+  try {
+    sift::coupling::read_case_text("", "t.toml", {"dem=5"});
+    FAIL("accepted --set dem=5");
+  } catch (const sift::ConfigError& e) {
+    CHECK(std::string(e.what()).find("a table, not a value") != std::string::npos);
+  }
+  try {
+    sift::coupling::read_case_text("base = \"demo.toml\"\n[axes]\n\"dem.seed\" = [1, 2]\n", "s.toml");
+    FAIL("accepted a sweep");
+  } catch (const sift::ConfigError& e) {
+    CHECK(std::string(e.what()).find("sift sweep") != std::string::npos);
+  }
 }
 
 TEST_CASE("bounds of dimensional keys apply in scaled units, so SI cases round-trip", "[case]") {

@@ -29,7 +29,8 @@ toml::table parse_toml(const std::string& text, const std::string& name);
 // The case-file reference (every key, type, default, unit, allowed values) as a Markdown table.
 std::string case_reference_markdown();
 
-// The schema key closest to `key` (edit distance), for "did you mean" hints.
+// The schema key closest to `key` (edit distance), for "did you mean" hints; "" where even the
+// closest is more than a third of the name (at least 2 edits) away.
 std::string nearest_key(const std::string& key);
 
 }  // namespace sift::coupling
