@@ -237,7 +237,7 @@ DemRecord run_sift_dem(const Case& c, const RunCaseOptions& o, RunFile& out, cg:
   using clock = std::chrono::steady_clock;
   auto last_checkpoint = clock::now();
   // The host loop wakes at the steps that need it: a CG sample, a frame, the last step of an
-  // overlap interval, every tick-th step (progress, checkpoints, signals) and the end; the
+  // overlap interval, every tick-th step (progress; signals and checkpoints at least) and the end; the
   // steps between run in one engine call, so 2 threads share one OpenMP region across them.
   constexpr long long tick = 256;
   const auto t_of = [dt](long long step) { return static_cast<double>(step) * dt; };
@@ -290,8 +290,10 @@ DemRecord run_sift_dem(const Case& c, const RunCaseOptions& o, RunFile& out, cg:
         engine.reset_peak_overlap();
       }
       sample_and_store(t);
-      if (engine.step_count() % tick == 0) {
-        progress.update(c.units.to_user(t, Dim::time));
+      // The signal and the checkpoint clock at every wake, not only every tick-th step: where
+      // every step wakes the host (cg.sample_interval = dt) a tick can take minutes.
+      if (engine.step_count() % tick == 0) progress.update(c.units.to_user(t, Dim::time));
+      {
         const double since =
             std::chrono::duration<double>(clock::now() - last_checkpoint).count();
         if (signals.signal() || since >= c.output.checkpoint_interval) {
