@@ -158,7 +158,16 @@ Plan read_plan(const std::string& sweep_file, int threads_override) {
                           "each key once");
 
   std::size_t n = 1;
-  for (const auto& a : p.axes) n *= a.values.size();
+  std::vector<std::string> sizes;
+  for (const auto& a : p.axes) {
+    n = a.values.size() > max_sweep_runs ? max_sweep_runs + 1 : std::min(n * a.values.size(), max_sweep_runs + 1);
+    sizes.push_back(fmt::format("{} x {}", a.key, a.values.size()));
+  }
+  if (n > max_sweep_runs)
+    throw ConfigError(sweep_file, p.axes.front().line, "axes", "",
+                      fmt::format("more than {} runs ({})", max_sweep_runs, fmt::join(sizes, ", ")),
+                      fmt::format("at most {} runs per sweep: fewer values, or several sweeps",
+                                  max_sweep_runs));
   std::vector<std::size_t> at(p.axes.size(), 0);
   for (std::size_t k = 0; k < n; ++k) {
     Point pt;

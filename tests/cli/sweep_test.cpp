@@ -34,6 +34,11 @@ TEST_CASE("a sweep with a bad value in one run is refused before any run starts"
 
 TEST_CASE("bad sweep files: unknown key, missing base, empty axis, unknown case key", "[cli][sweep]") {
   const fs::path dir = scratch_dir("sweep_keys");
+  auto many = [](int n) {  // "100, 101, ...": n distinct values
+    std::string out;
+    for (int k = 0; k < n; ++k) out += (k ? ", " : "") + std::to_string(100 + k);
+    return out;
+  };
   struct Bad {
     std::string text, expect;
   };
@@ -44,6 +49,10 @@ TEST_CASE("bad sweep files: unknown key, missing base, empty axis, unknown case 
       {"base = \"" + case_path("quick.toml") + "\"\n[axes]\n\"dem.seed\" = []\n", "non-empty list"},
       {"base = \"" + case_path("quick.toml") + "\"\n[set]\n\"dem.sizeratio\" = 2.0\n", "did you mean"},
       {"base = \"" + case_path("quick.toml") + "\"\nthreads_per_rank = 0\n", "threads_per_rank"},
+      // 20 x 20 x 30 = 12 000 runs: refused at once (it used to plan for minutes).
+      {"base = \"" + case_path("quick.toml") + "\"\n[axes]\n\"dem.seed\" = [" + many(20) +
+           "]\n\"dem.t_end\" = [" + many(20) + "]\n\"cg.blocks\" = [" + many(30) + "]\n",
+       "more than 10000 runs (dem.seed x 20, dem.t_end x 20, cg.blocks x 30)"},
   };
   for (const auto& b : cases) {
     const fs::path p = dir / "bad.toml";

@@ -17,6 +17,10 @@
 
 namespace sift::coupling::sweep {
 
+// The most runs one sweep may plan: every run's case is read and checked when planning (about a
+// millisecond each), and a study larger than this is several studies.
+inline constexpr std::size_t max_sweep_runs = 10000;
+
 struct Axis {
   std::string key;                  // dotted case key
   std::vector<std::string> values;  // each as TOML text, ready for `--set key=value`
