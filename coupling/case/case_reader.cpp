@@ -16,6 +16,9 @@
 #include "sift/cg/accumulator.hpp"
 #include "sift/coupling/case/case_schema.hpp"
 #include "sift/dem/scene/chute_scene.hpp"
+#include "sift/continuum/integrators/time_integrators.hpp"
+#include "sift/continuum/schemes/segregation_rhs.hpp"
+#include "sift/continuum/solve.hpp"
 #include "sift/coupling/case/profile_file.hpp"
 #include "sift/error.hpp"
 
@@ -213,6 +216,48 @@ struct Checker {
   }
 };
 
+// What sift pde's solve implies (sift run solves with the DEM's q, D, depth and time span
+// instead): time scales that the integrators can step at all, output times they can tell from
+// t = 0, and the explicit integrator's work against limits.max_pde_cell_steps. Beyond these the
+// solve failed in SUNDIALS (exit 3, no key named) or ran for hours.
+void check_pde_work(const Case& c, const Checker& check) {
+  const auto& p = c.pde;
+  // Advection times and diffusion times across the layer within t_end: a real study needs a few
+  // (the steady state comes after about one); 1e9 is a typo (pde.q = 1e10), not a study.
+  constexpr double max_time_scales = 1e9;
+  // The smallest output time (besides 0) the integrators step to, relative to t_end.
+  constexpr double min_output_fraction = 1e-12;
+  const continuum::SegregationRhs rhs(p);
+  const double transits = rhs.max_abs_q() * p.t_end / p.h;
+  const double diffusions = rhs.max_D() * p.t_end / (p.h * p.h);
+  if (!(transits <= max_time_scales))
+    check.fail(c.pde_q_file.empty() ? "pde.q" : "pde.q_file",
+               fmt::format("|q| t_end / depth = {:.3g} transits of the layer", transits),
+               fmt::format("at most {:.0e} (the steady state comes after about one)", max_time_scales));
+  if (!(diffusions <= max_time_scales))
+    check.fail(c.pde_D_file.empty() ? "pde.diffusivity" : "pde.diffusivity_file",
+               fmt::format("D t_end / depth^2 = {:.3g} diffusion times of the layer", diffusions),
+               fmt::format("at most {:.0e}", max_time_scales));
+  for (double t : p.output_times)
+    if (t > 0.0 && t < min_output_fraction * p.t_end)
+      check.fail("pde.output_times",
+                 fmt::format("{:g} is closer to t = 0 than the integrators step", t),
+                 fmt::format("0, or at least {:g} pde.t_end", min_output_fraction));
+  if (continuum::resolved_integrator(p) != continuum::Integrator::erk) return;
+  const double dt = continuum::erk_ssp_step(rhs, p.cfl);
+  const double cell_steps = std::isfinite(dt) ? p.cells * std::ceil(p.t_end / dt) : 0.0;
+  if (!(cell_steps <= c.limits.max_pde_cell_steps))
+    check.fail(c.is_given("pde.cfl")     ? "pde.cfl"
+               : c.is_given("pde.cells") ? "pde.cells"
+                                         : "pde.t_end",
+               fmt::format("the explicit integrator needs {:.3g} cells x steps ({} cells, step "
+                           "{:.3g} from pde.cfl), more than limits.max_pde_cell_steps = {:.3g}",
+                           cell_steps, p.cells, c.units.to_user(dt, Dim::time),
+                           c.limits.max_pde_cell_steps),
+               "fewer cells, a larger pde.cfl, pde.integrator = \"cvode\", or raise "
+               "limits.max_pde_cell_steps");
+}
+
 void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where) {
   const Checker check{c, where};
   auto& d = c.dem;
@@ -406,6 +451,7 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where) {
                                             : "pde.diffusivity_file",
                  "profile does not cover [0, pde.depth]", "z from 0 to depth");
   }
+  check_pde_work(c, check);
 }
 
 Case read(const toml::table& root, const std::string& name, const std::vector<std::string>& overrides) {

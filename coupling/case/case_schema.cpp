@@ -539,6 +539,10 @@ std::vector<KeySpec> build_schema() {
                      [](Case& c) -> double& { return c.limits.max_profile_values; }, positive(),
                      "refuse a coarse-graining that holds more values in memory (8 bytes each: "
                      "windows x profile nodes x (156 cg.blocks + 230), and the overlap record)"));
+  k.push_back(number("limits.max_pde_cell_steps", Dim::none,
+                     [](Case& c) -> double& { return c.limits.max_pde_cell_steps; }, positive(),
+                     "refuse a sift pde solve whose explicit integrator would take more cells x "
+                     "steps (pde.cells x pde.t_end / its CFL step)"));
 
   k.push_back(number("verify.l1_max", Dim::none, [](Case& c) -> double& { return c.verify.l1_max; },
                      positive(), "largest window-mean L1 distance of DEM and PDE phi_l profiles"));

@@ -65,6 +65,7 @@ struct LimitParams {
   double max_particles = 1e7;        // flowing + (estimated) base particles
   double max_particle_steps = 1e14;  // particles x time steps (the stiff paper case: 9e11)
   double max_profile_values = 1e9;   // values the coarse-graining holds (8 bytes each: 8 GB)
+  double max_pde_cell_steps = 1e10;  // cells x steps of sift pde's explicit integrator (minutes)
 };
 
 // Which DEM runs the particles: sift's own engine (dem/), or LAMMPS driven through its input
