@@ -292,6 +292,8 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where) {
     std::string allowed = bad.allowed;
     if (bad.length_bound > 0)
       allowed += fmt::format(" = {}", c.units.to_user(bad.length_bound, Dim::length));
+    if (bad.time_bound > 0)
+      allowed += fmt::format(" {:.4g}", c.units.to_user(bad.time_bound, Dim::time));
     check.fail("dem." + std::string(bad.field), bad.problem, allowed);
   }
   // Work and memory the case implies, against [limits].

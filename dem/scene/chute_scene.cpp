@@ -80,6 +80,16 @@ long long base_particle_target(const DemParams& p) {
   return n < 9e18 ? std::llround(n) : static_cast<long long>(9e18);
 }
 
+double weight_overlap_bound(const DemParams& p) {
+  const double v_flow =
+      (p.n_small + p.n_large * std::pow(p.size_ratio, 3)) * M_PI / 6.0;  // volume, d_s^3
+  const double depth = v_flow / (0.6 * p.length * p.width);
+  // k_n of two small particles (reduced mass 1/2; LinearSpringDashpot) over m_s g = 1.
+  const double lr = std::log(p.restitution);
+  const double kn = 0.5 * (M_PI * M_PI + lr * lr) / (p.contact_time * p.contact_time);
+  return depth / kn;
+}
+
 std::vector<ScenePrecondition> check_chute_scene(const DemParams& p) {
   std::vector<ScenePrecondition> out;
   auto add = [&](const char* f, std::string problem, std::string allowed, double bound = 0.0) {
@@ -100,6 +110,22 @@ std::vector<ScenePrecondition> check_chute_scene(const DemParams& p) {
     add("length", "box too short for the periodic neighbour search", "> 2 (d_l + 2 skin)", min_side);
   if (!(p.width > min_side))
     add("width", "box too narrow for the periodic neighbour search", "> 2 (d_l + 2 skin)", min_side);
+  // Contacts too soft for gravity (in an SI case, gravity = 1e308 makes every contact so):
+  // the layer would sink through itself.
+  if (p.contact_time > 0.0 && p.restitution > 0.0 && p.restitution <= 1.0 && p.length > 0.0 &&
+      p.width > 0.0) {
+    const double w = weight_overlap_bound(p);
+    if (!(w <= max_weight_overlap)) {
+      const double tc_max = p.contact_time * std::sqrt(max_weight_overlap / w);
+      add("contact_time",
+          fmt::format("contacts too soft for the layer's weight under gravity: a particle at the "
+                      "bottom carrying the column above it would overlap {:.3g} of d_s (more "
+                      "than {:g})",
+                      w, max_weight_overlap),
+          "a shorter contact time (stiffer contacts), at most", 0.0);
+      out.back().time_bound = tc_max;
+    }
+  }
   // The step must be stable for a dense packing's stiffest damped modes, which strong damping
   // (small restitution, large tangential damping) destabilises long before t_c/10 does;
   // allow_large_time_step lifts this guard as it lifts t_c/10 (Engine).

@@ -127,3 +127,28 @@ TEST_CASE("contacts listed once each add up to every particle's force", "[dem][c
   }
   WARN("contacts: " << n_pair << " particle, " << n_base << " base, " << n_wall << " wall");
 }
+
+TEST_CASE("contacts too soft for the layer's weight are refused, with the longest contact time "
+          "allowed", "[dem][scene]") {
+  DemParams p;
+  p.n_small = 1000;
+  p.n_large = 0;
+  p.length = 20;
+  p.width = 5;
+  p.restitution = 1.0;
+  p.contact_time = 0.1;
+  p.time_step = p.contact_time / 50;
+  // By hand: depth = 1000 (pi/6) / (0.6 x 100) = 8.727 d_s; k_n = (1/2) pi^2 / t_c^2 = 493.5.
+  const double depth = 1000 * M_PI / 6 / 60, kn = 0.5 * M_PI * M_PI / 0.01;
+  CHECK(weight_overlap_bound(p) == Approx(depth / kn).epsilon(1e-12));
+  const double tc_max = 0.1 * std::sqrt(max_weight_overlap / (depth / kn));  // 0.3363
+  p.contact_time = 0.99 * tc_max;
+  p.time_step = p.contact_time / 50;
+  CHECK(check_chute_scene(p).empty());
+  p.contact_time = 1.01 * tc_max;
+  p.time_step = p.contact_time / 50;
+  const auto bad = check_chute_scene(p);
+  REQUIRE(bad.size() == 1);
+  CHECK(std::string(bad[0].field) == "contact_time");
+  CHECK(bad[0].time_bound == Approx(tc_max).epsilon(1e-12));
+}

@@ -33,8 +33,17 @@ struct ScenePrecondition {
   std::string allowed;  // what is allowed
   double length_bound = 0.0;  // > 0: the bound in `allowed` is this length (d_s), for messages in
                               // the case's units
+  double time_bound = 0.0;    // > 0: likewise a time (sqrt(d_s/g))
 };
 std::vector<ScenePrecondition> check_chute_scene(const DemParams& p);
+
+// The static overlap, relative to d_s, of a small particle at the bottom of the settled layer
+// if it carried the whole column above it on one contact: (depth / d_s) m_s g / k_n with depth
+// the flowing volume spread at solid fraction 0.6 over the floor. An upper bound of the real
+// static overlaps (the load spreads over several contacts); flow adds collisions on top.
+double weight_overlap_bound(const DemParams& p);
+// The largest weight_overlap_bound check_chute_scene admits: where the overlap watch starts.
+inline constexpr double max_weight_overlap = 0.2;
 
 Scene make_chute_scene(const DemParams& p, Rng& rng);
 
