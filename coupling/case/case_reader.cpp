@@ -543,13 +543,13 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
 }
 
 std::string format_case(const Case& c) {
-  std::string out;
+  std::string out = case_text_marker;
   std::string table = "\x01";
   for (const auto& spec : case_schema()) {
     if (spec.key.rfind("dem.units.", 0) == 0 && !c.units.si) continue;
     const std::string t = table_of(spec.key);
     if (t != table) {
-      out += fmt::format("{}[{}]\n", out.empty() ? "" : "\n", t);
+      out += fmt::format("{}[{}]\n", out == case_text_marker ? "" : "\n", t);
       table = t;
     }
     const std::string value = spec.get(c);
@@ -560,6 +560,24 @@ std::string format_case(const Case& c) {
       continue;
     }
     out += fmt::format("{} = {}\n", spec.key.substr(t.size() + 1), value);
+  }
+  return out;
+}
+
+std::string upgraded_case_text(const std::string& stored) {
+  if (stored.starts_with(case_text_marker)) return stored;
+  // The keys sift run ignored before, by table (format_case writes [table] headers).
+  const std::map<std::string, std::vector<std::string>> ignored = {
+      {"pde", {"q", "diffusivity", "depth", "q_file", "diffusivity_file"}},
+      {"pde.initial", {"kind", "phi_large", "file"}}};
+  std::string out, table;
+  std::istringstream in(stored);
+  for (std::string line; std::getline(in, line);) {
+    if (line.size() > 2 && line.front() == '[' && line.back() == ']') table = line.substr(1, line.size() - 2);
+    bool drop = false;
+    if (const auto it = ignored.find(table); it != ignored.end())
+      for (const std::string& key : it->second) drop = drop || line.starts_with(key + " = ");
+    if (!drop) out += line + "\n";
   }
   return out;
 }

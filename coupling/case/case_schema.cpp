@@ -445,16 +445,28 @@ std::vector<KeySpec> build_schema() {
                      [](Case& c) -> double& { return c.cg.windows.length; }, positive(),
                      "length of each transient window [t, t + length]; windows start every length"));
 
+  // In sift run, q, D, h and the initial profile come from the DEM unless the case gives them
+  // (DESIGN §6): their defaults are sift pde's only, so a resolved case text writes them only
+  // where given (default_by_subcommand).
+  auto from_dem_in_run = [&](const char* pde_default, const char* in_run) {
+    k.back().default_override = fmt::format("{} in sift pde; in sift run {}", pde_default, in_run);
+    k.back().default_by_subcommand = true;
+  };
   k.push_back(number("pde.q", Dim::velocity, [](Case& c) -> double& { return c.pde.q; },
                      non_negative(),
-                     "segregation rate q of `sift pde` (`sift run` takes q from the DEM, by "
-                     "verify.q_route)"));
+                     "segregation rate q (given in `sift run`: the verdict's PDE uses it instead "
+                     "of the DEM's q by verify.q_route)"));
+  from_dem_in_run("1.0", "the DEM's, by verify.q_route");
   k.push_back(number("pde.diffusivity", Dim::diffusivity,
                      [](Case& c) -> double& { return c.pde.D; }, non_negative(),
-                     "diffusivity D of `sift pde` (0: hyperbolic Gray-Thornton limit; `sift run` "
-                     "fits D)"));
+                     "diffusivity D (0: hyperbolic Gray-Thornton limit; given in `sift run`: used "
+                     "instead of the fitted D)"));
+  from_dem_in_run("0.0", "the PDE fit's D");
   k.push_back(number("pde.depth", Dim::length, [](Case& c) -> double& { return c.pde.h; },
-                     positive(), "flow depth h of `sift pde` (`sift run` measures h in the DEM)"));
+                     positive(),
+                     "flow depth h (given in `sift run`: the seeded PDE's depth instead of the "
+                     "DEM's; profiles are compared at equal z/h)"));
+  from_dem_in_run("1.0", "the DEM flow's measured depth");
   k.push_back(string_key("pde.q_file", [](Case& c) -> std::string& { return c.pde_q_file; },
                          "a file of two columns z q(z), z covering [0, depth]",
                          "optional q(z) profile (replaces pde.q)"));
@@ -510,10 +522,13 @@ std::vector<KeySpec> build_schema() {
        {"inverse", InitialKind::inverse},
        {"normal", InitialKind::normal},
        {"profile", InitialKind::profile}},
-      "initial phi_l: uniform, inverse (small on top), normal (large on top), profile (file)"));
+      "initial phi_l: uniform, inverse (small on top), normal (large on top), profile (file); "
+      "given in `sift run`, the seeded PDE starts from it instead of the DEM's profile at t_e"));
+  from_dem_in_run("\"uniform\"", "the DEM's profile at t_e");
   k.push_back(number("pde.initial.phi_large", Dim::none,
                      [](Case& c) -> double& { return c.pde.initial.phi_large; }, closed(0, 1),
                      "mean large fraction of the initial state"));
+  from_dem_in_run("0.5", "the DEM's profile at t_e");
   k.push_back(string_key("pde.initial.file",
                          [](Case& c) -> std::string& { return c.pde_initial_file; },
                          "a file of two columns z phi_l, phi_l in [0, 1]",

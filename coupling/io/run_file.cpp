@@ -78,7 +78,7 @@ bool made_from_case(const std::string& path, const Case& c) {
   const h5::Group root = f.root();
   if (!root.has_attr("case_toml")) return false;
   try {
-    const Case stored = read_case_text(root.attr_string("case_toml"), path,
+    const Case stored = read_case_text(upgraded_case_text(root.attr_string("case_toml")), path,
                                        {"dem.threads=" + std::to_string(c.dem.threads)});
     return format_case(stored) == format_case(c);
   } catch (const ConfigError&) {

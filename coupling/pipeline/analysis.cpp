@@ -174,6 +174,13 @@ Analysis analyse(const Case& c, const std::vector<cg::CgWindowResult>& windows, 
   }
   if (!(cmp.q > 0)) cmp.q = 0;
   cmp.D = a.q.pde_fit_converged ? a.q.D_pde : 0.0;
+  // The case fixes what it gives (DESIGN §6); the routes and the fit are reported all the same.
+  const CaseFixes fixed = pde_fixed_by_case(c);
+  if (fixed.q) {
+    cmp.q = c.pde.q;  // with pde.q_file, compare_seeded uses the profile
+    cmp.q_source = "case";
+  }
+  if (fixed.D) cmp.D = c.pde.D;
   Comparison seeded = compare_seeded(c, cmp.q, cmp.D, cmp.h, cmp.t, dem, S_ref);
   seeded.q_source = cmp.q_source;
   seeded.t90_dem = cmp.t90_dem;

@@ -209,7 +209,7 @@ std::string summary_markdown(const Case& c, const Analysis& a, const DemRecord& 
   if (a.comparison) {
     const auto& m = *a.comparison;
     s += fmt::format("| PDE seeded with q ({}), D, h | {:.4g}{}, {:.4g}, {:.4g}{} |\n", m.q_source, m.q * vs, vu,
-                     m.D * u.scale(Dim::diffusivity), u.to_user(m.h, Dim::length), lu);
+                     m.D * u.scale(Dim::diffusivity), u.to_user(m.pde_params.h, Dim::length), lu);
     s += fmt::format("| mean L1(phi_l DEM, PDE) | {:.4f} (limit {}) |\n", m.mean_l1, c.verify.l1_max);
     s += fmt::format("| max centre-of-mass error | {:.4f} h (limit {}) |\n", m.max_com_error, c.verify.com_max);
     s += fmt::format("| mean w_l - w after t_e | {:.4g}{} |\n", m.mean_w_rel * vs, vu);

@@ -57,25 +57,29 @@ continuum::PdeParams seeded_pde(const Case& c, double q, double D, double h,
   return p;
 }
 
-std::vector<double> pde_rows(const continuum::PdeSolution& s, int cells) {
-  std::vector<double> out;
+std::vector<double> pde_row(const continuum::PdeSolution& s, int k, int cells) {
   const int nz = s.nz();
-  if (nz < 2) {  // one cell: a constant (GSL's linear interpolation needs two points)
-    for (int k = 1; k < s.nt(); ++k) out.insert(out.end(), cells, s.row(k)[0]);
-    return out;
-  }
+  const auto row = s.row(k);
+  if (nz < 2) return std::vector<double>(cells, row[0]);  // GSL's linear interpolation needs 2
   // Solution cells at their centres, in cell units; outside the outer centres the value is held.
   std::vector<double> centre(nz);
   for (int j = 0; j < nz; ++j) centre[j] = j;
   const std::unique_ptr<gsl_interp, GslInterpFree> interp(gsl_interp_alloc(gsl_interp_linear, nz));
   const std::unique_ptr<gsl_interp_accel, GslAccelFree> accel(gsl_interp_accel_alloc());
+  gsl_interp_init(interp.get(), centre.data(), row.data(), nz);
+  std::vector<double> out;
+  for (int i = 0; i < cells; ++i) {
+    const double x = std::clamp((i + 0.5) / cells * nz - 0.5, 0.0, nz - 1.0);
+    out.push_back(gsl_interp_eval(interp.get(), centre.data(), row.data(), x, accel.get()));
+  }
+  return out;
+}
+
+std::vector<double> pde_rows(const continuum::PdeSolution& s, int cells) {
+  std::vector<double> out;
   for (int k = 1; k < s.nt(); ++k) {
-    const auto row = s.row(k);
-    gsl_interp_init(interp.get(), centre.data(), row.data(), nz);
-    for (int i = 0; i < cells; ++i) {
-      const double x = std::clamp((i + 0.5) / cells * nz - 0.5, 0.0, nz - 1.0);
-      out.push_back(gsl_interp_eval(interp.get(), centre.data(), row.data(), x, accel.get()));
-    }
+    const std::vector<double> row = pde_row(s, k, cells);
+    out.insert(out.end(), row.begin(), row.end());
   }
   return out;
 }

@@ -174,7 +174,7 @@ std::string without_keys_dropped_since(const std::string& stored_case, const Cas
 }
 
 void refuse_changed_case(const std::string& stored_text, const Case& c, const std::string& ckpt) {
-  const std::string stored_case = without_keys_dropped_since(stored_text, c);
+  const std::string stored_case = without_keys_dropped_since(upgraded_case_text(stored_text), c);
   if (const std::string now = without_keys_added_since(stored_case, format_case(c), c);
       without_threads_and_comments(stored_case) != without_threads_and_comments(now)) {
     const std::string changes = case_changes(stored_case, now);

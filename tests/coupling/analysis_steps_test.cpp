@@ -262,3 +262,54 @@ TEST_CASE("seeded comparison: the PDE's own history agrees with it; a history th
   CHECK(off.mean_l1 > 0.05);
   CHECK(off.max_com_error == Approx(same.rise_pde / h).epsilon(1e-9));
 }
+
+TEST_CASE("seeded comparison: the case fixes q, D, depth and the initial state where it gives "
+          "them", "[pipeline]") {
+  // DESIGN §6: in sift run they come from the DEM unless the case gives them.
+  CHECK_FALSE(pde_fixed_by_case(pde_case()).q);
+  CHECK_FALSE(pde_fixed_by_case(pde_case()).h);
+  const Case c = read_case_text(
+      "[pde]\nq = 0.05\ndiffusivity = 0.0\ndepth = 20.0\n[pde.initial]\nphi_large = 0.25\n", "fixed");
+  const CaseFixes f = pde_fixed_by_case(c);
+  CHECK((f.q && f.D && f.h && f.initial));
+  // The DEM: depth 10, phi_l = 0.6 throughout (it does not segregate at all).
+  const double h_dem = 10.0, t_e = 3.0, t = 20.0;
+  const std::vector<std::vector<double>> dem(2, std::vector<double>(compare_cells, 0.6));
+  const Comparison cmp = compare_seeded(c, c.pde.q, c.pde.D, h_dem, {t_e, t_e + t}, dem, 0.1);
+  CHECK(cmp.pde_params.h == 20.0);
+  CHECK(cmp.h == h_dem);
+  CHECK(cmp.com_dem.front() == Approx(0.5 * h_dem));
+  CHECK(cmp.com_pde.front() == Approx(10.0));  // the case's uniform start on its own depth
+  // Hyperbolic theory from a homogeneous phi_0 (D = 0): the mixed layer thins as h - q t, so
+  // d zbar_l/dt = q (1 - phi_0)(1 - q t / h): a rise of q (1 - phi_0)(t - q t^2 / (2 h)).
+  const double phi0 = 0.25, q = 0.05, h = 20.0;
+  const double rise = q * (1 - phi0) * (t - q * t * t / (2 * h));  // 0.731
+  CHECK(cmp.rise_pde == Approx(rise).epsilon(0.01));
+  // The DEM start (0.6) on the DEM's depth would rise q 0.4 (t - q t^2 / 20) = 0.38.
+  CHECK(cmp.max_com_error == Approx(cmp.com_pde.back() / h - 0.5).epsilon(1e-9));
+}
+
+TEST_CASE("stored case texts from before sift run honoured [pde]: their [pde] values read back "
+          "as not given", "[case]") {
+  // What format_case wrote before: every default as a value, no marker line.
+  const std::string old = "[dem]\nangle = 25.0\n\n[pde]\nq = 1.0\ndiffusivity = 0.0\ndepth = 1.0\n"
+                          "cells = 200\nt_end = 1.0\n\n[pde.initial]\nkind = \"uniform\"\n"
+                          "phi_large = 0.5\n";
+  const std::string up = upgraded_case_text(old);
+  CHECK(up.find("q = ") == std::string::npos);
+  CHECK(up.find("depth = ") == std::string::npos);
+  CHECK(up.find("kind = ") == std::string::npos);
+  CHECK(up.find("cells = 200") != std::string::npos);  // handled where the run resumes
+  CHECK(up.find("t_end = 1.0") != std::string::npos);
+  CHECK(up.find("angle = 25.0") != std::string::npos);
+  const Case c = read_case_text(up, "old");
+  CHECK_FALSE(pde_fixed_by_case(c).q);
+  CHECK_FALSE(pde_fixed_by_case(c).initial);
+  // Today's texts carry the marker and keep what they give.
+  const Case given = read_case_text("[pde]\nq = 0.3\n", "new");
+  const std::string now = format_case(given);
+  CHECK(now.starts_with(case_text_marker));
+  CHECK(upgraded_case_text(now) == now);
+  CHECK(pde_fixed_by_case(read_case_text(now, "back")).q);
+  CHECK_FALSE(pde_fixed_by_case(read_case_text(now, "back")).h);
+}

@@ -19,6 +19,13 @@ Case read_case_text(const std::string& text, const std::string& name,
 // prints and what run files store as case_toml. Reading it back gives the same case.
 std::string format_case(const Case& c);
 
+// format_case's first line since pde.q, diffusivity, depth, their files and [pde.initial] are
+// written only where given (2026-12-17: sift run honours them, DESIGN §6). A stored case text
+// without it (a run file or checkpoint made before) wrote them as values, which sift run
+// ignored: upgraded_case_text drops those lines, so that the text reads back as the run ran.
+inline constexpr const char* case_text_marker = "# sift case text 2\n";
+std::string upgraded_case_text(const std::string& stored);
+
 // The whole of a text file (a case, a sweep, an interop config); ConfigError naming `what` if it
 // cannot be read.
 std::string read_text_file(const std::string& path, const std::string& what);

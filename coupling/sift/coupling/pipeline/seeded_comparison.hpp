@@ -15,10 +15,10 @@ struct Comparison {
   std::vector<double> z;                     // PDE cell centres on [0, h]
   std::vector<double> phi_dem, phi_pde;      // nt x nz
   std::vector<double> l1, com_dem, com_pde;  // nt
-  double h = 0, q = 0, D = 0;
-  std::string q_source;                      // the route that gave q (verify.q_route)
+  double h = 0, q = 0, D = 0;                // h: the DEM's depth (the PDE's: pde_params.h)
+  std::string q_source;                      // the route that gave q (verify.q_route), or "case"
   double t90_dem = 0, t90_pde = 0;           // time to 90% segregation (NaN if not reached)
-  double mean_l1 = 0, max_com_error = 0;     // com error in units of h
+  double mean_l1 = 0, max_com_error = 0;     // com error: of com/h, each on its own depth
   double mean_w_rel = 0;
   double rise_dem = 0, rise_pde = 0;         // centre-of-mass rise from t_e to the last window
   bool pass = false;
@@ -27,9 +27,21 @@ struct Comparison {
   continuum::PdeSolution pde_solution;
 };
 
+// What the case fixes of the seeded PDE in sift run (DESIGN §6: q, D, h and the initial profile
+// come from the DEM unless the case gives them): pde.q or pde.q_file, pde.diffusivity or
+// pde.diffusivity_file, pde.depth, pde.initial (kind, phi_large or file).
+struct CaseFixes {
+  bool q = false, D = false, h = false, initial = false;
+};
+CaseFixes pde_fixed_by_case(const Case& c);
+
 // dem[k]: the DEM's phi_l at t[k] on compare_cells cells of [0, h]; dem[0] at t[0] = t_e seeds
 // the PDE. S_ref: the steady segregation index that "90%" refers to. Fills everything but
 // q_source, t90_dem, mean_w_rel and the verdict.
+// Where the case fixes them (pde_fixed_by_case), the PDE runs with the case's q(z) and D(z)
+// profiles, depth and initial state instead (its profiles mapped from [0, pde.depth] onto the
+// PDE's depth); profiles are compared on the normalised height z/h of each, the centres of mass
+// in units of each one's own depth.
 Comparison compare_seeded(const Case& c, double q, double D, double h, const std::vector<double>& t,
                           const std::vector<std::vector<double>>& dem, double S_ref);
 

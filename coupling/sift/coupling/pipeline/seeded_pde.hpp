@@ -17,5 +17,7 @@ continuum::PdeParams seeded_pde(const Case& c, double q, double D, double h,
 // (GSL's linear interpolation between cell centres, constant beyond the outer ones), one row
 // after another.
 std::vector<double> pde_rows(const continuum::PdeSolution& s, int cells);
+// Row k alone, resampled the same way.
+std::vector<double> pde_row(const continuum::PdeSolution& s, int k, int cells);
 
 }  // namespace sift::coupling
