@@ -136,10 +136,15 @@ std::string without_lines(const std::string& text, Drop drop) {
   return out;
 }
 
-// Also without comments (format_case's notes on keys that were not given): no parameters.
+// Also without comments (format_case's notes on keys that were not given) and without [limits]:
+// no parameters either. The limits bound the work a case may ask for, not what it computes;
+// new limits and changed defaults (limits.max_profile_values 1e7 -> 1e9, max_pde_cell_steps,
+// 2026-12-17) must not stop an older checkpoint from resuming.
 std::string without_threads_and_comments(const std::string& case_text) {
-  return without_lines(case_text, [](std::string_view line) {
-    return line.starts_with("threads = ") || line.starts_with("#");
+  bool in_limits = false;
+  return without_lines(case_text, [&](std::string_view line) {
+    if (line.starts_with("[")) in_limits = line.starts_with("[limits]");
+    return in_limits || line.starts_with("threads = ") || line.starts_with("#");
   });
 }
 
@@ -177,7 +182,8 @@ void refuse_changed_case(const std::string& stored_text, const Case& c, const st
   const std::string stored_case = without_keys_dropped_since(upgraded_case_text(stored_text), c);
   if (const std::string now = without_keys_added_since(stored_case, format_case(c), c);
       without_threads_and_comments(stored_case) != without_threads_and_comments(now)) {
-    const std::string changes = case_changes(stored_case, now);
+    const std::string changes =
+        case_changes(without_threads_and_comments(stored_case), without_threads_and_comments(now));
     throw ConfigError(c.path, 0, "", "",
                       fmt::format("the case differs from the one the checkpoint {} was made "
                                   "with: {}",

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "cli/support/run_sift.hpp"
+#include "sift/coupling/case/case_reader.hpp"
 #include "sift/h5/h5.hpp"
 
 namespace fs = std::filesystem;
@@ -176,6 +177,25 @@ TEST_CASE("an interrupted run resumed from its checkpoint matches an uninterrupt
     REQUIRE(pde != std::string::npos);
     REQUIRE(stored.find("\ncells = ") == std::string::npos);
     stored.insert(pde + 6, "cells = 200\n");
+    // One made before the 2026-12-17 afternoon: no marker line, [pde]'s q, diffusivity, depth and
+    // [pde.initial] written as values (which sift run ignored then), and that day's [limits]
+    // (max_profile_values 1e7, no max_pde_cell_steps). It resumes: limits are no parameters.
+    const std::string marker = sift::coupling::case_text_marker;
+    REQUIRE(stored.starts_with(marker));
+    stored.erase(0, marker.size());
+    auto replace_line = [&](const std::string& starts, const std::string& with) {
+      const std::size_t b = stored.find("\n" + starts);
+      REQUIRE(b != std::string::npos);
+      const std::size_t e = stored.find('\n', b + 1);
+      stored.replace(b + 1, e - b, with);
+    };
+    replace_line("# q: not given", "q = 1.0\n");
+    replace_line("# diffusivity: not given", "diffusivity = 0.0\n");
+    replace_line("# depth: not given", "depth = 1.0\n");
+    replace_line("# kind: not given", "kind = \"uniform\"\n");
+    replace_line("# phi_large: not given", "phi_large = 0.5\n");
+    replace_line("max_pde_cell_steps = ", "");
+    replace_line("max_profile_values = ", "max_profile_values = 10000000.0\n");
     c.root().set_attr("case_toml", stored);
   }
   const auto changed = run_sift("run " + case_path("quick.toml") + " -o " + b + opts +
