@@ -201,7 +201,10 @@ DemRecord run_dem(const Case& c, const RunOptions& o, cg::CgAccumulator& acc,
                                       o.stop->load(), o.checkpoint, t_at, time_unit),
                           time_unit);
       }
-      if (rc != 0)
+      if (rc != 0) {
+        if (const std::string why = launcher_refusal(out); !why.empty())
+          throw SimulationError(at.step * dt, at.step, -1,
+                                fmt::format("LAMMPS did not start: {} (its output: {})", why, out));
         throw SimulationError(at.step * dt, at.step, -1,
                               fmt::format("LAMMPS failed (exit status {}) in the segment from "
                                           "step {}: {}; its log: {}, its output: {}",
@@ -209,6 +212,7 @@ DemRecord run_dem(const Case& c, const RunOptions& o, cg::CgAccumulator& acc,
                                           fs::exists(log) ? error_from_log(log)
                                                           : "no log (" + error_from_log(out) + ")",
                                           log, out));
+      }
       // The segment's frames, each once (a frame at the segment's first step is the previous
       // segment's last one, but for the run's first: the starting state, sampled at t = 0 as
       // sift's engine does).

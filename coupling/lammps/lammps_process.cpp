@@ -94,6 +94,15 @@ std::string error_from_log(const std::string& log) {
   return out.empty() ? "(no LAMMPS log)" : out;
 }
 
+std::string launcher_refusal(const std::string& output) {
+  std::ifstream in(output);
+  for (std::string line; std::getline(in, line);)
+    if (line.find("mpirun has detected an attempt to run as root") != std::string::npos)
+      return "mpirun (OpenMPI) refuses to run as root: set OMPI_ALLOW_RUN_AS_ROOT=1 and "
+             "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 in the environment, or run sift as another user";
+  return {};
+}
+
 int run_process(const std::vector<std::string>& argv, const std::string& dir,
                 const std::string& output, const std::atomic<int>* stop) {
   const auto exe = find_on_path(argv.at(0));

@@ -6,10 +6,13 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 
 #include "sift/coupling/lammps/lammps_deck.hpp"
+#include "sift/coupling/lammps/lammps_process.hpp"
 #include "sift/dem/dem_params.hpp"
 #include "sift/species.hpp"
 #include "sift/dem/rng.hpp"
@@ -117,4 +120,22 @@ TEST_CASE("lammps deck: the input names every type pair, the frozen base and one
   s.from_restart = true;
   s.start_file = "state.b.restart";
   CHECK(input_deck(p, scene, s).find("read_restart    state.b.restart") != std::string::npos);
+}
+
+TEST_CASE("lammps process: OpenMPI refusing root is named with what to set; other output is not",
+          "[lammps]") {
+  const std::string dir = std::filesystem::temp_directory_path() / "sift_launcher_refusal";
+  std::filesystem::create_directories(dir);
+  const std::string out = dir + "/lmp.out";
+  // The tail of what OpenMPI 4's mpirun prints (the banner the message used to quote).
+  std::ofstream(out) << "--------------------------------------------------------------------------\n"
+                        "mpirun has detected an attempt to run as root.\n\n"
+                        "Running as root is *strongly* discouraged as any mistake (e.g., in\n"
+                        "We reiterate our advice against doing so - please proceed at your own risk.\n";
+  const std::string why = sift::coupling::lammps::launcher_refusal(out);
+  CHECK(why.find("OMPI_ALLOW_RUN_AS_ROOT=1") != std::string::npos);
+  std::ofstream(out) << "LAMMPS (29 Sep 2021)\nERROR: Unknown command: frobnicate\n";
+  CHECK(sift::coupling::lammps::launcher_refusal(out).empty());
+  CHECK(sift::coupling::lammps::launcher_refusal(dir + "/missing.out").empty());
+  std::filesystem::remove_all(dir);
 }

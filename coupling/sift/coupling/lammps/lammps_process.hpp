@@ -28,6 +28,10 @@ std::string version_from_log(const std::string& log);
 // its last lines when it has none.
 std::string error_from_log(const std::string& log);
 
+// Why a launcher refused to start LAMMPS at all, from its output (`output` of run_process),
+// in words that say what to do: OpenMPI's mpirun refusing to run as root. "" if it is not that.
+std::string launcher_refusal(const std::string& output);
+
 // Runs argv (argv[0] looked up on PATH) in `dir`, stdout and stderr to `output`; returns the
 // exit status (128 + signal when killed). When *stop becomes non-zero the child is sent
 // SIGTERM. Throws std::runtime_error when it cannot start.
