@@ -20,6 +20,14 @@ namespace {
 // GSL's iterations and its step, gradient and function tolerances.
 constexpr std::size_t pde_fit_iterations = 40;
 constexpr double pde_fit_xtol = 1e-6, pde_fit_gtol = 1e-8, pde_fit_ftol = 1e-8;
+// A fit that stops making progress is at its minimum when its last accepted step moved ln q and
+// ln D by less than this fraction of their standard errors: chi^2 is then within about
+// 0.1^2 = 0.01 of its minimum in units of the error ellipse (MINUIT's estimated distance to the
+// minimum, below its default tolerance), and no further step could change a conclusion drawn
+// from q and D. The gradient test alone fails there when the residual carries the adaptive
+// solver's noise: the quick case on 200 cells ended 2.5e-8 of chi^2 and 6e-6 of q from its
+// minimum and was reported unconverged, which dropped D from the verdict's PDE.
+constexpr double pde_fit_step_of_error = 0.1;
 // The starting diffusivity: Peclet number q0 h / D.
 constexpr double pde_fit_start_peclet = 10.0;
 // The start's bounded parameter x stays within +-this (sin 1.4 = 0.985, inside the bounds).
@@ -172,15 +180,32 @@ PdeFit fit_pde(const Case& c, double h, const std::vector<double>& phi0,
     out.pde_solves = data.solves;
     return out;  // no valid start: nothing fitted
   }
-  bool converged = false, failed = false;
+  bool converged = false, failed = false, stuck = false;
+  // The last accepted step in (ln q, ln D); none before the first.
+  double last_step[2] = {HUGE_VAL, HUGE_VAL};
+  auto ln_position = [&](double out_ln[2]) {
+    const gsl_vector* at = gsl_multifit_nlinear_position(w.get());
+    out_ln[0] = ln_q.value(gsl_vector_get(at, 0));
+    out_ln[1] = ln_D.value(gsl_vector_get(at, 1));
+  };
+  double before[2];
+  ln_position(before);
   for (std::size_t it = 0; it < pde_fit_iterations; ++it) {
     const int status = gsl_multifit_nlinear_iterate(w.get());
     // GSL_ENOPROG: no trial step lowered the cost. Its last step is then tiny whatever the fit's
-    // state, so only the gradient test (info 2) tells a minimum from a fit that never moved.
-    const bool stuck = status == GSL_ENOPROG;
+    // state, so only the gradient test (info 2), or the size of the last accepted step against
+    // the errors (below), tells a minimum from a fit that never moved.
+    stuck = status == GSL_ENOPROG;
     if (status != GSL_SUCCESS && !stuck) {
       failed = true;
       break;
+    }
+    if (!stuck) {
+      double now[2];
+      ln_position(now);
+      last_step[0] = std::abs(now[0] - before[0]);
+      last_step[1] = std::abs(now[1] - before[1]);
+      before[0] = now[0], before[1] = now[1];
     }
     int info = 0;
     converged = gsl_multifit_nlinear_test(pde_fit_xtol, pde_fit_gtol, pde_fit_ftol, &info,
@@ -211,6 +236,11 @@ PdeFit fit_pde(const Case& c, double h, const std::vector<double>& phi0,
     out.q_se = out.q * std::abs(ln_q.slope(xq)) * std::sqrt(s2 * gsl_matrix_get(covar.get(), 0, 0));
     out.D_se = out.D * std::abs(ln_D.slope(xD)) * std::sqrt(s2 * gsl_matrix_get(covar.get(), 1, 1));
   }
+  // Stuck after moving, with a last step far inside the errors: the minimum, to within them.
+  if (stuck && !converged && out.q_se > 0 && out.D_se > 0 &&
+      last_step[0] < pde_fit_step_of_error * out.q_se / out.q &&
+      last_step[1] < pde_fit_step_of_error * out.D_se / out.D)
+    converged = true;
   out.converged = converged && !failed && !out.at_bound;
   return out;
 }

@@ -313,3 +313,30 @@ TEST_CASE("stored case texts from before sift run honoured [pde]: their [pde] va
   CHECK(pde_fixed_by_case(read_case_text(now, "back")).q);
   CHECK_FALSE(pde_fixed_by_case(read_case_text(now, "back")).h);
 }
+
+TEST_CASE("PDE fit: a noisy history converges alike on 100, 200 and 400 cells", "[pipeline]") {
+  // A history like the quick case's (h = 11.1, q = 0.023, D = 0.0086, phi_l = 0.5 at t_e, 18
+  // windows of 15) with a scatter of 0.01, as the DEM's profiles have. The fit ends where no
+  // trial step lowers the cost while the gradient is not yet at GSL's tolerance (the solver's own
+  // noise): the minimum to within the errors, on every grid. Before, 6 of these 12 fits were
+  // reported unconverged (and the quick case itself on 200 cells, whose verdict's PDE lost D).
+  const double h = 11.12, q = 0.023, D = 0.0086;
+  const std::vector<double> phi0(compare_cells, 0.5);
+  std::vector<double> times;
+  for (int k = 1; k <= 18; ++k) times.push_back(15.0 * k);
+  const std::vector<double> clean = pde_rows(
+      sift::continuum::solve(seeded_pde(pde_case(), q, D, h, phi0, times)), compare_cells);
+  for (int seed = 0; seed < 4; ++seed) {
+    std::vector<double> target = clean;  // deterministic scatter of 0.01
+    for (std::size_t i = 0; i < target.size(); ++i)
+      target[i] += 0.01 * std::sin(12.9898 * i * (seed + 1) + 78.233 * (i % 7));
+    for (const int cells : {100, 200, 400}) {
+      INFO("seed " << seed << ", " << cells << " cells");
+      const Case c = read_case_text("[pde]\ncells = " + std::to_string(cells) + "\n", "grid");
+      const PdeFit fit = fit_pde(c, h, phi0, times, target, 0.5 * q);
+      CHECK(fit.converged);
+      CHECK(std::abs(fit.q - q) < 3 * fit.q_se + 2e-3 * q);  // 2e-3: the grids' own difference
+      CHECK(std::abs(fit.D - D) < 3 * fit.D_se + 2e-2 * D);
+    }
+  }
+}
