@@ -216,46 +216,76 @@ struct Checker {
   }
 };
 
-// What sift pde's solve implies (sift run solves with the DEM's q, D, depth and time span
-// instead): time scales that the integrators can step at all, output times they can tell from
-// t = 0, and the explicit integrator's work against limits.max_pde_cell_steps. Beyond these the
-// solve failed in SUNDIALS (exit 3, no key named) or ran for hours.
-void check_pde_work(const Case& c, const Checker& check) {
-  const auto& p = c.pde;
+// The key a bound names, the likely typo: the first of `keys` set by --set, else the first the
+// case gives, else the first.
+std::string given_or_first(const Case& c, const Checker& check,
+                           std::initializer_list<const char*> keys) {
+  for (const char* k : keys)
+    if (const auto it = check.where.find(k); it != check.where.end() && it->second.file == "--set")
+      return k;
+  for (const char* k : keys)
+    if (c.is_given(k)) return k;
+  return *keys.begin();
+}
+
+// What a PDE solve implies: time scales that the integrators can step at all and the explicit
+// integrator's work against limits.max_pde_cell_steps. Beyond these the solve failed in SUNDIALS
+// (exit 3, no key named) or ran for hours. `time_key`: the key that set p.t_end.
+void check_pde_solve(const Case& c, const Checker& check, const continuum::PdeParams& p,
+                     const char* time_key, const std::string& which) {
   // Advection times and diffusion times across the layer within t_end: a real study needs a few
   // (the steady state comes after about one); 1e9 is a typo (pde.q = 1e10), not a study.
   constexpr double max_time_scales = 1e9;
-  // The smallest output time (besides 0) the integrators step to, relative to t_end.
-  constexpr double min_output_fraction = 1e-12;
   const continuum::SegregationRhs rhs(p);
   const double transits = rhs.max_abs_q() * p.t_end / p.h;
   const double diffusions = rhs.max_D() * p.t_end / (p.h * p.h);
+  const char* q_key = c.pde_q_file.empty() ? "pde.q" : "pde.q_file";
+  const char* D_key = c.pde_D_file.empty() ? "pde.diffusivity" : "pde.diffusivity_file";
   if (!(transits <= max_time_scales))
-    check.fail(c.pde_q_file.empty() ? "pde.q" : "pde.q_file",
-               fmt::format("|q| t_end / depth = {:.3g} transits of the layer", transits),
+    check.fail(given_or_first(c, check, {q_key, "pde.depth", time_key}),
+               fmt::format("{}: |q| t_end / depth = {:.3g} transits of the layer", which, transits),
                fmt::format("at most {:.0e} (the steady state comes after about one)", max_time_scales));
   if (!(diffusions <= max_time_scales))
-    check.fail(c.pde_D_file.empty() ? "pde.diffusivity" : "pde.diffusivity_file",
-               fmt::format("D t_end / depth^2 = {:.3g} diffusion times of the layer", diffusions),
+    check.fail(given_or_first(c, check, {D_key, "pde.depth", time_key}),
+               fmt::format("{}: D t_end / depth^2 = {:.3g} diffusion times of the layer", which,
+                           diffusions),
                fmt::format("at most {:.0e}", max_time_scales));
+  if (continuum::resolved_integrator(p) != continuum::Integrator::erk) return;
+  const double dt = continuum::erk_ssp_step(rhs, p.cfl);
+  const double cell_steps = std::isfinite(dt) ? p.cells * std::ceil(p.t_end / dt) : 0.0;
+  if (!(cell_steps <= c.limits.max_pde_cell_steps))
+    check.fail(given_or_first(c, check, {"pde.cfl", q_key, D_key, "pde.cells", "pde.depth", time_key}),
+               fmt::format("{}: the explicit integrator needs {:.3g} cells x steps ({} cells, step "
+                           "{:.3g} from pde.cfl), more than limits.max_pde_cell_steps = {:.3g}",
+                           which, cell_steps, p.cells, c.units.to_user(dt, Dim::time),
+                           c.limits.max_pde_cell_steps),
+               "fewer cells, a larger pde.cfl, pde.integrator = \"cvode\", a smaller q or D, or "
+               "raise limits.max_pde_cell_steps");
+}
+
+// sift pde's solve, and sift run's seeded PDE where the case fixes q or D (DESIGN §6; else its
+// q and D come from the DEM): that one runs over at most dem.t_end, on pde.depth or the settled
+// layer's depth, on pde.cells or the comparison grid. Also output times the integrators can
+// tell from t = 0.
+void check_pde_work(const Case& c, const Checker& check) {
+  const auto& p = c.pde;
+  // The smallest output time (besides 0) the integrators step to, relative to t_end.
+  constexpr double min_output_fraction = 1e-12;
   for (double t : p.output_times)
     if (t > 0.0 && t < min_output_fraction * p.t_end)
       check.fail("pde.output_times",
                  fmt::format("{:g} is closer to t = 0 than the integrators step", t),
                  fmt::format("0, or at least {:g} pde.t_end", min_output_fraction));
-  if (continuum::resolved_integrator(p) != continuum::Integrator::erk) return;
-  const double dt = continuum::erk_ssp_step(rhs, p.cfl);
-  const double cell_steps = std::isfinite(dt) ? p.cells * std::ceil(p.t_end / dt) : 0.0;
-  if (!(cell_steps <= c.limits.max_pde_cell_steps))
-    check.fail(c.is_given("pde.cfl")     ? "pde.cfl"
-               : c.is_given("pde.cells") ? "pde.cells"
-                                         : "pde.t_end",
-               fmt::format("the explicit integrator needs {:.3g} cells x steps ({} cells, step "
-                           "{:.3g} from pde.cfl), more than limits.max_pde_cell_steps = {:.3g}",
-                           cell_steps, p.cells, c.units.to_user(dt, Dim::time),
-                           c.limits.max_pde_cell_steps),
-               "fewer cells, a larger pde.cfl, pde.integrator = \"cvode\", or raise "
-               "limits.max_pde_cell_steps");
+  check_pde_solve(c, check, p, "pde.t_end", "sift pde");
+  const bool run_fixes = c.is_given("pde.q") || !c.pde_q_file.empty() ||
+                         c.is_given("pde.diffusivity") || !c.pde_D_file.empty();
+  if (!run_fixes) return;
+  continuum::PdeParams run = p;
+  run.t_end = c.dem.t_end;
+  run.output_times.clear();
+  if (!c.is_given("pde.depth")) run.h = dem::settled_depth(c.dem);
+  if (!c.is_given("pde.cells")) run.cells = run_comparison_cells;
+  check_pde_solve(c, check, run, "dem.t_end", "sift run's PDE");
 }
 
 void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where) {
@@ -453,6 +483,17 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where) {
                                             : "pde.diffusivity_file",
                  "profile does not cover [0, pde.depth]", "z from 0 to depth");
   }
+  // A profile file's z are heights on [0, pde.depth]; in sift run, where the depth is otherwise
+  // the DEM's, the seeded PDE then runs on pde.depth. Without it the file's heights would be read
+  // on a depth it was not written for.
+  if (!c.is_given("pde.depth"))
+    for (const char* k : {"pde.q_file", "pde.diffusivity_file", "pde.initial.file"})
+      if ((std::string(k) == "pde.q_file" && !c.pde_q_file.empty()) ||
+          (std::string(k) == "pde.diffusivity_file" && !c.pde_D_file.empty()) ||
+          (std::string(k) == "pde.initial.file" && !c.pde_initial_file.empty()))
+        check.fail(k, "a profile file without pde.depth: its z are heights on [0, pde.depth]",
+                   "give pde.depth (in sift run the seeded PDE then runs on it, not on the "
+                   "DEM's depth)");
   check_pde_work(c, check);
 }
 
@@ -565,7 +606,22 @@ std::string format_case(const Case& c) {
 }
 
 std::string upgraded_case_text(const std::string& stored) {
-  if (stored.starts_with(case_text_marker)) return stored;
+  return stored.starts_with(case_text_marker) ? stored : without_run_ignored_pde_keys(stored);
+}
+
+std::string comparable_case_text(const std::string& text) {
+  std::string out, line;
+  bool in_limits = false;
+  std::istringstream in(text);
+  while (std::getline(in, line)) {
+    if (line.starts_with("[")) in_limits = line.starts_with("[limits]");
+    if (in_limits || line.starts_with("threads = ") || line.starts_with("#")) continue;
+    out += line + "\n";
+  }
+  return out;
+}
+
+std::string without_run_ignored_pde_keys(const std::string& stored) {
   // The keys sift run ignored before, by table (format_case writes [table] headers).
   const std::map<std::string, std::vector<std::string>> ignored = {
       {"pde", {"q", "diffusivity", "depth", "q_file", "diffusivity_file"}},

@@ -80,7 +80,9 @@ bool made_from_case(const std::string& path, const Case& c) {
   try {
     const Case stored = read_case_text(upgraded_case_text(root.attr_string("case_toml")), path,
                                        {"dem.threads=" + std::to_string(c.dem.threads)});
-    return format_case(stored) == format_case(c);
+    // A file made before sift run honoured [pde]'s q, D, depth and initial state holds an analysis
+    // without them: not this case's where it gives them (upgraded_case_text read them as not given).
+    return comparable_case_text(format_case(stored)) == comparable_case_text(format_case(c));
   } catch (const ConfigError&) {
     return false;
   }

@@ -176,11 +176,15 @@ Analysis analyse(const Case& c, const std::vector<cg::CgWindowResult>& windows, 
   cmp.D = a.q.pde_fit_converged ? a.q.D_pde : 0.0;
   // The case fixes what it gives (DESIGN §6); the routes and the fit are reported all the same.
   const CaseFixes fixed = pde_fixed_by_case(c);
+  // With a profile file, compare_seeded uses the profile; the summary shows its largest value.
+  auto largest = [](const continuum::Profile& prof) {
+    return prof.value.empty() ? 0.0 : *std::max_element(prof.value.begin(), prof.value.end());
+  };
   if (fixed.q) {
-    cmp.q = c.pde.q;  // with pde.q_file, compare_seeded uses the profile
-    cmp.q_source = "case";
+    cmp.q = c.pde.q_profile.empty() ? c.pde.q : largest(c.pde.q_profile);
+    cmp.q_source = c.pde.q_profile.empty() ? "case" : "case_profile_max";
   }
-  if (fixed.D) cmp.D = c.pde.D;
+  if (fixed.D) cmp.D = c.pde.D_profile.empty() ? c.pde.D : largest(c.pde.D_profile);
   Comparison seeded = compare_seeded(c, cmp.q, cmp.D, cmp.h, cmp.t, dem, S_ref);
   seeded.q_source = cmp.q_source;
   seeded.t90_dem = cmp.t90_dem;

@@ -157,6 +157,7 @@ void write_compare_group(const h5::Group& root, const Case& c, const Analysis& a
   g.set_attr("q_route", m.q_source);
   g.set_attr("D", u.to_user(m.D, Dim::diffusivity));
   g.set_attr("h", u.to_user(m.h, Dim::length));
+  g.set_attr("h_pde", u.to_user(m.pde_params.h, Dim::length));  // pde.depth where the case fixes it
   g.set_attr("mean_l1", m.mean_l1);
   g.set_attr("rise_dem", u.to_user(m.rise_dem, Dim::length));
   g.set_attr("rise_pde", u.to_user(m.rise_pde, Dim::length));

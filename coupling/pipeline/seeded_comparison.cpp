@@ -19,16 +19,6 @@ CaseFixes pde_fixed_by_case(const Case& c) {
   return f;
 }
 
-namespace {
-
-// A case profile given on [0, pde.depth], on the PDE's depth h.
-continuum::Profile on_depth(continuum::Profile prof, double case_depth, double h) {
-  for (double& z : prof.z) z *= h / case_depth;
-  return prof;
-}
-
-}  // namespace
-
 Comparison compare_seeded(const Case& c, double q, double D, double h, const std::vector<double>& t,
                           const std::vector<std::vector<double>>& dem, double S_ref) {
   Comparison cmp;
@@ -42,12 +32,14 @@ Comparison compare_seeded(const Case& c, double q, double D, double h, const std
   const double h_pde = fixed.h ? c.pde.h : h;
   cmp.pde_params = seeded_pde(c, q, D, h_pde, dem.front(), times);
   continuum::PdeParams& p = cmp.pde_params;
-  if (fixed.q && !c.pde.q_profile.empty()) p.q_profile = on_depth(c.pde.q_profile, c.pde.h, h_pde);
-  if (fixed.D && !c.pde.D_profile.empty()) p.D_profile = on_depth(c.pde.D_profile, c.pde.h, h_pde);
-  if (fixed.initial) {
-    p.initial = c.pde.initial;
-    if (!p.initial.profile.empty()) p.initial.profile = on_depth(p.initial.profile, c.pde.h, h_pde);
+  // Profile files hold heights on [0, pde.depth], which sift run requires with them
+  // (check_run_profiles): the PDE then runs on that depth.
+  if (fixed.q && !c.pde.q_profile.empty()) p.q_profile = c.pde.q_profile;
+  if (fixed.D && !c.pde.D_profile.empty()) {
+    p.D_profile = c.pde.D_profile;
+    p.scheme = c.pde.scheme;  // seeded_pde's fallback for a D of 0 does not apply
   }
+  if (fixed.initial) p.initial = c.pde.initial;
   cmp.pde_solution = continuum::solve(p);
   const auto rows = pde_rows(cmp.pde_solution, compare_cells);
   for (int i = 0; i < compare_cells; ++i) cmp.z.push_back((i + 0.5) / compare_cells * h);
@@ -64,14 +56,15 @@ Comparison compare_seeded(const Case& c, double q, double D, double h, const std
     for (int i = 0; i < compare_cells; ++i) l1 += std::abs(dem[k][i] - pde[i]) / compare_cells;
     cmp.l1.push_back(l1);
     cmp.com_dem.push_back(centre_of_mass(dem[k], h));
-    cmp.com_pde.push_back(centre_of_mass(pde, h_pde));
+    // Both on the DEM's depth (the profiles are compared at equal z/h): the verdict's centre-of-
+    // mass error and rise are then one comparison whatever depth the PDE ran on.
+    cmp.com_pde.push_back(centre_of_mass(pde, h));
     S_pde.push_back(segregation_index(pde));
   }
   cmp.t90_pde = time_to_90(t, S_pde, S_ref);
   cmp.mean_l1 = mean_of(std::span(cmp.l1).subspan(1));
   for (std::size_t k = 0; k < t.size(); ++k)
-    cmp.max_com_error =
-        std::max(cmp.max_com_error, std::abs(cmp.com_dem[k] / h - cmp.com_pde[k] / h_pde));
+    cmp.max_com_error = std::max(cmp.max_com_error, std::abs(cmp.com_dem[k] - cmp.com_pde[k]) / h);
   cmp.rise_dem = cmp.com_dem.back() - cmp.com_dem.front();
   cmp.rise_pde = cmp.com_pde.back() - cmp.com_pde.front();
   return cmp;

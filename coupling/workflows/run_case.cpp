@@ -118,9 +118,9 @@ dem::SettleResult settle(dem::Engine& engine, const Case& c, bool quiet) {
 // The checkpoint's case must be this case: a resumed run with other parameters would be neither.
 // Thread counts are no parameters: a run continued on more or fewer cores (a session on a busier
 // machine) is the same run, as one started on them would be.
-// The texts are compared without their `threads = N` lines (dem.threads and cg.threads; no
-// other key of format_case's output is named so); the stored text is not read as a case again,
-// which would resolve its file paths from the checkpoint's folder.
+// The texts are compared as comparable_case_text makes them (no threads, no comments, no
+// [limits]); the stored text is not read as a case again, which would resolve its file paths
+// from the checkpoint's folder.
 // The text without the lines (each with its newline) for which drop(line) holds.
 template <class Drop>
 std::string without_lines(const std::string& text, Drop drop) {
@@ -134,18 +134,6 @@ std::string without_lines(const std::string& text, Drop drop) {
     at = end;
   }
   return out;
-}
-
-// Also without comments (format_case's notes on keys that were not given) and without [limits]:
-// no parameters either. The limits bound the work a case may ask for, not what it computes;
-// new limits and changed defaults (limits.max_profile_values 1e7 -> 1e9, max_pde_cell_steps,
-// 2026-12-17) must not stop an older checkpoint from resuming.
-std::string without_threads_and_comments(const std::string& case_text) {
-  bool in_limits = false;
-  return without_lines(case_text, [&](std::string_view line) {
-    if (line.starts_with("[")) in_limits = line.starts_with("[limits]");
-    return in_limits || line.starts_with("threads = ") || line.starts_with("#");
-  });
 }
 
 // Keys that format_case writes since a later version: a checkpoint's case without the key's line
@@ -180,10 +168,14 @@ std::string without_keys_dropped_since(const std::string& stored_case, const Cas
 
 void refuse_changed_case(const std::string& stored_text, const Case& c, const std::string& ckpt) {
   const std::string stored_case = without_keys_dropped_since(upgraded_case_text(stored_text), c);
-  if (const std::string now = without_keys_added_since(stored_case, format_case(c), c);
-      without_threads_and_comments(stored_case) != without_threads_and_comments(now)) {
+  std::string now = without_keys_added_since(stored_case, format_case(c), c);
+  // A checkpoint from before sift run honoured [pde]'s q, D, depth and initial state: those keys
+  // never touch the DEM, so whatever the present case gives of them (which its analysis now
+  // honours) changes nothing of the run that resumes.
+  if (!stored_text.starts_with(case_text_marker)) now = without_run_ignored_pde_keys(now);
+  if (comparable_case_text(stored_case) != comparable_case_text(now)) {
     const std::string changes =
-        case_changes(without_threads_and_comments(stored_case), without_threads_and_comments(now));
+        case_changes(comparable_case_text(stored_case), comparable_case_text(now));
     throw ConfigError(c.path, 0, "", "",
                       fmt::format("the case differs from the one the checkpoint {} was made "
                                   "with: {}",

@@ -80,10 +80,14 @@ long long base_particle_target(const DemParams& p) {
   return n < 9e18 ? std::llround(n) : static_cast<long long>(9e18);
 }
 
-double weight_overlap_bound(const DemParams& p) {
+double settled_depth(const DemParams& p) {
   const double v_flow =
       (p.n_small + p.n_large * std::pow(p.size_ratio, 3)) * M_PI / 6.0;  // volume, d_s^3
-  const double depth = v_flow / (0.6 * p.length * p.width);
+  return v_flow / (0.6 * p.length * p.width);
+}
+
+double weight_overlap_bound(const DemParams& p) {
+  const double depth = settled_depth(p);
   // k_n of two small particles (reduced mass 1/2; LinearSpringDashpot) over m_s g = 1.
   const double lr = std::log(p.restitution);
   const double kn = 0.5 * (M_PI * M_PI + lr * lr) / (p.contact_time * p.contact_time);

@@ -129,6 +129,25 @@ TEST_CASE("sift cg on stored frames reproduces the run's own coarse-graining", "
   fs::remove_all(dir);
 }
 
+namespace {
+// `sift run ARGS` started in the background and sent SIGINT once its first checkpoint exists,
+// i.e. inside the DEM loop; returns when it has exited.
+void interrupt_run(const std::string& args, const fs::path& ckpt) {
+  const std::string cmd = std::string("CI=true ") + SIFT_EXE + " run " + args +
+                          " > /dev/null 2>&1 & echo $!";
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p);
+  int pid = 0;
+  REQUIRE(fscanf(p, "%d", &pid) == 1);
+  pclose(p);
+  for (int i = 0; i < 600 && !fs::exists(ckpt); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ::kill(pid, SIGINT);
+  for (int i = 0; i < 100 && ::kill(pid, 0) == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+}
+}  // namespace
+
 TEST_CASE("an interrupted run resumed from its checkpoint matches an uninterrupted one", "[slow][pipeline]") {
   const fs::path dir = scratch_dir("resume");
   const std::string opts = " --set dem.t_end=160 --set cg.steady_window=[120,160] "
@@ -140,19 +159,8 @@ TEST_CASE("an interrupted run resumed from its checkpoint matches an uninterrupt
   INFO(ra.output);
   REQUIRE(fs::exists(a));
   // b: started in the background, interrupted with SIGINT, then resumed
-  const std::string cmd = std::string("CI=true ") + SIFT_EXE + " run " + case_path("quick.toml") +
-                          " -o " + b + opts + " > /dev/null 2>&1 & echo $!";
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p);
-  int pid = 0;
-  REQUIRE(fscanf(p, "%d", &pid) == 1);
-  pclose(p);
-  // Interrupt once the first checkpoint exists, i.e. inside the DEM loop.
   const fs::path ckpt = dir / "b.ckpt.h5";
-  for (int i = 0; i < 600 && !fs::exists(ckpt); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  ::kill(pid, SIGINT);
-  for (int i = 0; i < 100 && ::kill(pid, 0) == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  interrupt_run(case_path("quick.toml") + " -o " + b + opts, ckpt);
   REQUIRE_FALSE(fs::exists(b));  // interrupted: no complete file under the final name
   CHECK(fs::exists(b + ".partial"));
   CHECK(fs::exists(ckpt));
@@ -226,5 +234,35 @@ TEST_CASE("an interrupted run resumed from its checkpoint matches an uninterrupt
     INFO(obj);
     CHECK(fa.root().read_double(obj) == fb.root().read_double(obj));  // bitwise
   }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a checkpoint from before sift run honoured [pde] resumes a case that gives pde.q, and "
+          "the resumed analysis honours it", "[slow][pipeline]") {
+  const fs::path dir = scratch_dir("resume_pde_q");
+  // The quick case as it is (a steady flow by t = 300, so there is a comparison).
+  const std::string opts = " --set output.checkpoint_interval=0.5 --set pde.q=0.05 -q";
+  const std::string b = (dir / "b.h5").string();
+  const fs::path ckpt = dir / "b.ckpt.h5";
+  interrupt_run(case_path("quick.toml") + " -o " + b + opts, ckpt);
+  REQUIRE(fs::exists(ckpt));
+  {
+    // The stored text as format_case wrote it before: no marker, q written as a value.
+    sift::h5::File c(ckpt.string(), sift::h5::File::Mode::read_write);
+    std::string stored = c.root().attr_string("case_toml");
+    const std::string marker = sift::coupling::case_text_marker;
+    REQUIRE(stored.starts_with(marker));
+    stored.erase(0, marker.size());
+    REQUIRE(stored.find("\nq = 0.05\n") != std::string::npos);
+    c.root().set_attr("case_toml", stored);
+  }
+  const auto r = run_sift("run " + case_path("quick.toml") + " -o " + b + opts + " --resume");
+  INFO(r.output);
+  CHECK(r.status != 2);  // resumed (the verdict with q = 0.05 may pass or fail)
+  REQUIRE(fs::exists(b));
+  sift::h5::File f(b, sift::h5::File::Mode::read_only);
+  const auto cmp = f.root().open_group("compare");
+  CHECK(cmp.attr_string("q_route") == "case");
+  CHECK(cmp.attr_double("q") == Approx(0.05));
   fs::remove_all(dir);
 }

@@ -279,14 +279,26 @@ TEST_CASE("seeded comparison: the case fixes q, D, depth and the initial state w
   CHECK(cmp.pde_params.h == 20.0);
   CHECK(cmp.h == h_dem);
   CHECK(cmp.com_dem.front() == Approx(0.5 * h_dem));
-  CHECK(cmp.com_pde.front() == Approx(10.0));  // the case's uniform start on its own depth
+  CHECK(cmp.com_pde.front() == Approx(0.5 * h_dem));  // the case's uniform start, at z/h = 1/2
   // Hyperbolic theory from a homogeneous phi_0 (D = 0): the mixed layer thins as h - q t, so
-  // d zbar_l/dt = q (1 - phi_0)(1 - q t / h): a rise of q (1 - phi_0)(t - q t^2 / (2 h)).
+  // d zbar_l/dt = q (1 - phi_0)(1 - q t / h): a rise of q (1 - phi_0)(t - q t^2 / (2 h)) on the
+  // PDE's depth h = 20, which the comparison states on the DEM's depth (z/h alike).
   const double phi0 = 0.25, q = 0.05, h = 20.0;
   const double rise = q * (1 - phi0) * (t - q * t * t / (2 * h));  // 0.731
-  CHECK(cmp.rise_pde == Approx(rise).epsilon(0.01));
-  // The DEM start (0.6) on the DEM's depth would rise q 0.4 (t - q t^2 / 20) = 0.38.
-  CHECK(cmp.max_com_error == Approx(cmp.com_pde.back() / h - 0.5).epsilon(1e-9));
+  CHECK(cmp.rise_pde == Approx(rise * h_dem / h).epsilon(0.01));
+  // (The DEM's start, 0.6, on the DEM's depth would rise 0.05 0.4 (20 - 0.05 400 / 20) = 0.38.)
+  CHECK(cmp.max_com_error == Approx(cmp.rise_pde / h_dem).epsilon(1e-9));
+
+  // A DEM that is the fixed PDE itself in z/h agrees with it in every measure, although the
+  // depths differ (the rise compared in lengths of two depths failed this).
+  const std::vector<std::vector<double>> same{sift::coupling::pde_row(cmp.pde_solution, 0, compare_cells),
+                                              sift::coupling::pde_row(cmp.pde_solution, 1, compare_cells)};
+  const Comparison agree = compare_seeded(c, c.pde.q, c.pde.D, h_dem, {t_e, t_e + t}, same, 0.1);
+  CHECK(agree.mean_l1 == Approx(0.0).margin(1e-12));
+  CHECK(agree.max_com_error == Approx(0.0).margin(1e-12));
+  CHECK(agree.rise_pde == Approx(agree.rise_dem).epsilon(1e-12));
+  const Verdict v = judge({agree.mean_l1, agree.max_com_error, agree.rise_dem, agree.rise_pde}, c.verify);
+  CHECK(v.pass);
 }
 
 TEST_CASE("stored case texts from before sift run honoured [pde]: their [pde] values read back "

@@ -58,6 +58,10 @@ struct VerifyParams {
   QRoute q_route = QRoute::eq9;
 };
 
+// sift run compares DEM and PDE profiles on this many cells of [0, h] and solves its PDE on as
+// many unless the case gives pde.cells (pipeline's compare_cells).
+inline constexpr int run_comparison_cells = 100;
+
 // Bounds on the work and memory a case may imply, so that a typo (dem.length = 1e308,
 // cg.dz = 1e-7, time_step = "tc/1e308") is refused by `sift check` instead of exhausting the
 // machine; a user with a bigger machine raises them.

@@ -25,6 +25,13 @@ std::string format_case(const Case& c);
 // ignored: upgraded_case_text drops those lines, so that the text reads back as the run ran.
 inline constexpr const char* case_text_marker = "# sift case text 2\n";
 std::string upgraded_case_text(const std::string& stored);
+// The text without those lines, whatever its marker.
+std::string without_run_ignored_pde_keys(const std::string& text);
+
+// A resolved case text as a comparison of two runs needs it: without comments, without the
+// `threads = N` lines (dem.threads, cg.threads: a run continued on other cores is the same run)
+// and without [limits] (bounds on the work, not parameters of the result).
+std::string comparable_case_text(const std::string& text);
 
 // The whole of a text file (a case, a sweep, an interop config); ConfigError naming `what` if it
 // cannot be read.

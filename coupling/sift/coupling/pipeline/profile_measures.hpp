@@ -4,11 +4,13 @@
 #include <span>
 #include <vector>
 
+#include "sift/coupling/case/case.hpp"
+
 namespace sift::coupling {
 
 // Profiles are compared on this many cells of [0, h] (and the seeded PDE solved on as many,
 // unless the case gives pde.cells).
-inline constexpr int compare_cells = 100;
+inline constexpr int compare_cells = run_comparison_cells;
 // Segregation is "90%" when the index S reaches this fraction of its steady value.
 inline constexpr double segregated_fraction = 0.9;
 

@@ -18,7 +18,7 @@ struct Comparison {
   double h = 0, q = 0, D = 0;                // h: the DEM's depth (the PDE's: pde_params.h)
   std::string q_source;                      // the route that gave q (verify.q_route), or "case"
   double t90_dem = 0, t90_pde = 0;           // time to 90% segregation (NaN if not reached)
-  double mean_l1 = 0, max_com_error = 0;     // com error: of com/h, each on its own depth
+  double mean_l1 = 0, max_com_error = 0;     // com error in units of h
   double mean_w_rel = 0;
   double rise_dem = 0, rise_pde = 0;         // centre-of-mass rise from t_e to the last window
   bool pass = false;
@@ -38,10 +38,10 @@ CaseFixes pde_fixed_by_case(const Case& c);
 // dem[k]: the DEM's phi_l at t[k] on compare_cells cells of [0, h]; dem[0] at t[0] = t_e seeds
 // the PDE. S_ref: the steady segregation index that "90%" refers to. Fills everything but
 // q_source, t90_dem, mean_w_rel and the verdict.
-// Where the case fixes them (pde_fixed_by_case), the PDE runs with the case's q(z) and D(z)
-// profiles, depth and initial state instead (its profiles mapped from [0, pde.depth] onto the
-// PDE's depth); profiles are compared on the normalised height z/h of each, the centres of mass
-// in units of each one's own depth.
+// Where the case fixes them (pde_fixed_by_case), the PDE runs with the case's q (or q(z)), D (or
+// D(z)), depth and initial state instead. Profiles are compared at equal z/h, and the PDE's
+// centres of mass are on the DEM's depth like the DEM's, so that the rise and the
+// centre-of-mass error compare like with like when the PDE ran on another depth.
 Comparison compare_seeded(const Case& c, double q, double D, double h, const std::vector<double>& t,
                           const std::vector<std::vector<double>>& dem, double S_ref);
 

@@ -37,6 +37,10 @@ struct ScenePrecondition {
 };
 std::vector<ScenePrecondition> check_chute_scene(const DemParams& p);
 
+// The depth (d_s) of the flowing layer settled at solid fraction 0.6 over the floor: its volume
+// over 0.6 L W.
+double settled_depth(const DemParams& p);
+
 // The static overlap, relative to d_s, of a small particle at the bottom of the settled layer
 // if it carried the whole column above it on one contact: (depth / d_s) m_s g / k_n with depth
 // the flowing volume spread at solid fraction 0.6 over the floor. An upper bound of the real
