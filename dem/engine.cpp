@@ -47,10 +47,13 @@ Engine::Engine(const DemParams& params, const Scene& scene)
               " (set allow_large_time_step to run anyway)");
   if (!params.allow_large_time_step) {
     const StepStability s = packing_step_stability(params);
-    require(s.stable, fmt::format("time_step {} is unstable for a dense packing's {} contact modes "
-                                  "(growth {:.3g}x per step; stable up to contact_time/{:.4g}; set "
-                                  "allow_large_time_step to run anyway)",
-                                  params.time_step, s.part, s.radius, 1.0 / s.max_step_fraction));
+    require(s.stable,
+            fmt::format("time_step {} is unstable for a dense packing's {} contact modes (growth "
+                        "{:.3g}x per step; {}; set allow_large_time_step to run anyway)",
+                        params.time_step, s.part, s.radius,
+                        s.max_step_fraction > 0.0
+                            ? fmt::format("stable up to contact_time/{:.4g}", 1.0 / s.max_step_fraction)
+                            : std::string("no time step is stable with these contact parameters")));
   }
   require(params.size_ratio >= 1.0, "size_ratio must be >= 1");
   require(params.skin > 0.0, "skin must be > 0");

@@ -288,7 +288,7 @@ void check_pde_work(const Case& c, const Checker& check) {
   check_pde_solve(c, check, run, "dem.t_end", "sift run's PDE");
 }
 
-void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where) {
+void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where, bool foreign) {
   const Checker check{c, where};
   auto& d = c.dem;
   const double eps = 1e-9;
@@ -319,12 +319,19 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where) {
     check.fail("dem.time_step", "larger than the contact time itself", "< contact_time");
   // The scene's and the engine's own preconditions, so that what check accepts, run can start.
   for (const auto& bad : dem::check_chute_scene(d)) {
+    if (foreign && bad.engine_only) continue;  // another code ran these contacts
     std::string allowed = bad.allowed;
     if (bad.length_bound > 0)
       allowed += fmt::format(" = {}", c.units.to_user(bad.length_bound, Dim::length));
     if (bad.time_bound > 0)
       allowed += fmt::format(" {:.4g}", c.units.to_user(bad.time_bound, Dim::time));
-    check.fail("dem." + std::string(bad.field), bad.problem, allowed);
+    std::string problem = bad.problem;
+    // In an SI case the contacts' softness against the weight is also gravity's (a typo there
+    // makes every contact too soft).
+    if (bad.time_bound > 0 && c.units.si)
+      problem += fmt::format(" (it grows as dem.units.gravity x contact_time^2; gravity = {:g} m/s^2)",
+                             c.units.gravity);
+    check.fail("dem." + std::string(bad.field), problem, allowed);
   }
   // Work and memory the case implies, against [limits].
   const double n_particles = static_cast<double>(d.n_small) + d.n_large +
@@ -497,7 +504,8 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where) {
   check_pde_work(c, check);
 }
 
-Case read(const toml::table& root, const std::string& name, const std::vector<std::string>& overrides) {
+Case read(const toml::table& root, const std::string& name, const std::vector<std::string>& overrides,
+          bool foreign = false) {
   Case c;
   c.path = name;
   c.time_step_rule = "tc/50";
@@ -538,7 +546,7 @@ Case read(const toml::table& root, const std::string& name, const std::vector<st
   };
   apply(true);
   apply(false);
-  resolve_and_check(c, where);
+  resolve_and_check(c, where, foreign);
   return c;
 }
 
@@ -557,6 +565,11 @@ toml::table parse_toml(const std::string& text, const std::string& name) {
 Case read_case_text(const std::string& text, const std::string& name,
                     const std::vector<std::string>& overrides) {
   return read(parse_toml(text, name), name, overrides);
+}
+
+Case read_foreign_case_text(const std::string& text, const std::string& name,
+                            const std::vector<std::string>& overrides) {
+  return read(parse_toml(text, name), name, overrides, true);
 }
 
 std::string read_text_file(const std::string& path, const std::string& what) {
@@ -661,6 +674,11 @@ std::string case_reference_markdown() {
 }
 
 std::string nearest_key(const std::string& key) {
+  // A key outside its table (restitution for dem.restitution, [dem.unit] for [dem.units]): the
+  // same last part in another table is the likeliest meaning, however far the whole name is.
+  const std::string last = key.substr(key.rfind('.') + 1);
+  for (const auto& s : case_schema())
+    if (s.key != key && s.key.substr(s.key.rfind('.') + 1) == last) return s.key;
   std::string best;
   std::size_t best_d = std::string::npos;
   for (const auto& s : case_schema()) {

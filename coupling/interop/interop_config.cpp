@@ -222,7 +222,7 @@ InteropSetup read_interop_setup(const std::string& path, const std::vector<std::
       case_sets.push_back(s);
   }
   InteropSetup out;
-  out.c = read_case_text(without_interop_tables(text), name, case_sets);
+  out.c = read_foreign_case_text(without_interop_tables(text), name, case_sets);
   // Files in SI when the case is: the case's [dem.units] are the files' units unless the
   // [interop] table says otherwise.
   if (out.c.units.si) {

@@ -128,6 +128,7 @@ std::vector<ScenePrecondition> check_chute_scene(const DemParams& p) {
                       w, max_weight_overlap),
           "a shorter contact time (stiffer contacts), at most", 0.0);
       out.back().time_bound = tc_max;
+      out.back().engine_only = true;
     }
   }
   // The step must be stable for a dense packing's stiffest damped modes, which strong damping
@@ -149,6 +150,7 @@ std::vector<ScenePrecondition> check_chute_scene(const DemParams& p) {
                             "or allow_large_time_step = true to run anyway",
                             1.0 / s.max_step_fraction, std::ceil(1.0 / s.max_step_fraction))
               : std::string("a larger restitution or smaller tangential ratios"));
+    if (!s.stable) out.back().engine_only = true;
   }
   return out;
 }

@@ -127,6 +127,9 @@ TEST_CASE("nearest key suggestions", "[case]") {
   CHECK(sift::coupling::nearest_key("dem.angel") == "dem.angle");
   CHECK(sift::coupling::nearest_key("pde.diffusion") == "pde.diffusivity");
   CHECK(sift::coupling::nearest_key("cg.widht") == "cg.width");
+  // Outside its table: the same key in its table.
+  CHECK(sift::coupling::nearest_key("restitution") == "dem.restitution");
+  CHECK(sift::coupling::nearest_key("dem.unit.d_s") == "dem.units.d_s");
   // Far from every key: no guess (these suggested 'pde.q').
   CHECK(sift::coupling::nearest_key("axes").empty());
   CHECK(sift::coupling::nearest_key("dem.").empty());
@@ -174,4 +177,17 @@ TEST_CASE("bounds of dimensional keys apply in scaled units, so SI cases round-t
     CHECK(what.find("60 m is 3 d_s") != std::string::npos);
     CHECK(what.find("(0, 2] d_s, that is (0, 40] m") != std::string::npos);
   }
+}
+
+TEST_CASE("frames of another code are not held to sift's engine rules", "[case]") {
+  // Strongly damped contacts at tc/50 and contacts too soft for the default layer: sift's
+  // engine cannot run them, another code's frames may come from them.
+  for (const char* text : {"[dem]\nrestitution = 1e-3\n", "[dem]\ncontact_time = 0.5\n"}) {
+    INFO(text);
+    CHECK_THROWS_AS(sift::coupling::read_case_text(text, "own.toml"), ConfigError);
+    CHECK_NOTHROW(sift::coupling::read_foreign_case_text(text, "io.toml"));
+  }
+  // The scene's own rules still hold.
+  CHECK_THROWS_AS(sift::coupling::read_foreign_case_text("[dem]\nwidth = 1.0\n", "io.toml"),
+                  ConfigError);
 }

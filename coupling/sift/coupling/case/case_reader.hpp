@@ -14,6 +14,11 @@ namespace sift::coupling {
 Case read_case(const std::string& path, const std::vector<std::string>& overrides = {});
 Case read_case_text(const std::string& text, const std::string& name,
                     const std::vector<std::string>& overrides = {});
+// The same for a case that describes frames another code wrote (sift cg --from): the rules of
+// running sift's own engine (its time step's stability, contact stiffness against the layer's
+// weight) do not apply to them.
+Case read_foreign_case_text(const std::string& text, const std::string& name,
+                            const std::vector<std::string>& overrides = {});
 
 // The resolved case as TOML (every key, defaults included, in user units): what `sift check`
 // prints and what run files store as case_toml. Reading it back gives the same case.

@@ -34,6 +34,9 @@ struct ScenePrecondition {
   double length_bound = 0.0;  // > 0: the bound in `allowed` is this length (d_s), for messages in
                               // the case's units
   double time_bound = 0.0;    // > 0: likewise a time (sqrt(d_s/g))
+  // A rule of running sift's engine (its time step's stability, contacts stiff enough for the
+  // layer), not of the scene: frames another code wrote are not held to it.
+  bool engine_only = false;
 };
 std::vector<ScenePrecondition> check_chute_scene(const DemParams& p);
 
