@@ -281,6 +281,16 @@ void check_pde_work(const Case& c, const Checker& check) {
                          c.is_given("pde.diffusivity") || !c.pde_D_file.empty();
   if (!run_fixes) return;
   continuum::PdeParams run = p;
+  // What the case does not fix comes from the DEM, unknown here: a q not given is no part of the
+  // bound (sift pde's default q = 1 is not the DEM's).
+  if (!c.is_given("pde.q") && c.pde_q_file.empty()) {
+    run.q = 0.0;
+    run.q_profile = {};
+  }
+  if (!c.is_given("pde.diffusivity") && c.pde_D_file.empty()) {
+    run.D = 0.0;
+    run.D_profile = {};
+  }
   run.t_end = c.dem.t_end;
   run.output_times.clear();
   if (!c.is_given("pde.depth")) run.h = dem::settled_depth(c.dem);
@@ -676,9 +686,17 @@ std::string case_reference_markdown() {
 std::string nearest_key(const std::string& key) {
   // A key outside its table (restitution for dem.restitution, [dem.unit] for [dem.units]): the
   // same last part in another table is the likeliest meaning, however far the whole name is.
+  // Of several (cg.length: dem.length, cg.windows.length), the one sharing the most of the table.
   const std::string last = key.substr(key.rfind('.') + 1);
-  for (const auto& s : case_schema())
-    if (s.key != key && s.key.substr(s.key.rfind('.') + 1) == last) return s.key;
+  std::string same_last;
+  std::size_t shared = 0;
+  for (const auto& s : case_schema()) {
+    if (s.key == key || s.key.substr(s.key.rfind('.') + 1) != last) continue;
+    std::size_t n = 0;
+    while (n < key.size() && n < s.key.size() && key[n] == s.key[n]) ++n;
+    if (same_last.empty() || n > shared) same_last = s.key, shared = n;
+  }
+  if (!same_last.empty()) return same_last;
   std::string best;
   std::size_t best_d = std::string::npos;
   for (const auto& s : case_schema()) {

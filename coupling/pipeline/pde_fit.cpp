@@ -20,14 +20,8 @@ namespace {
 // GSL's iterations and its step, gradient and function tolerances.
 constexpr std::size_t pde_fit_iterations = 40;
 constexpr double pde_fit_xtol = 1e-6, pde_fit_gtol = 1e-8, pde_fit_ftol = 1e-8;
-// A fit that stops making progress is at its minimum when its last accepted step moved ln q and
-// ln D by less than this fraction of their standard errors: chi^2 is then within about
-// 0.1^2 = 0.01 of its minimum in units of the error ellipse (MINUIT's estimated distance to the
-// minimum, below its default tolerance), and no further step could change a conclusion drawn
-// from q and D. The gradient test alone fails there when the residual carries the adaptive
-// solver's noise: the quick case on 200 cells ended 2.5e-8 of chi^2 and 6e-6 of q from its
-// minimum and was reported unconverged, which dropped D from the verdict's PDE.
-constexpr double pde_fit_step_of_error = 0.1;
+// Converged means within this many standard errors of the minimum (EDM <= its square, below).
+constexpr double pde_fit_edm_sigma = 0.1;
 // The starting diffusivity: Peclet number q0 h / D.
 constexpr double pde_fit_start_peclet = 10.0;
 // The start's bounded parameter x stays within +-this (sin 1.4 = 0.985, inside the bounds).
@@ -180,37 +174,19 @@ PdeFit fit_pde(const Case& c, double h, const std::vector<double>& phi0,
     out.pde_solves = data.solves;
     return out;  // no valid start: nothing fitted
   }
-  bool converged = false, failed = false, stuck = false;
-  // The last accepted step in (ln q, ln D); none before the first.
-  double last_step[2] = {HUGE_VAL, HUGE_VAL};
-  auto ln_position = [&](double out_ln[2]) {
-    const gsl_vector* at = gsl_multifit_nlinear_position(w.get());
-    out_ln[0] = ln_q.value(gsl_vector_get(at, 0));
-    out_ln[1] = ln_D.value(gsl_vector_get(at, 1));
-  };
-  double before[2];
-  ln_position(before);
+  bool converged = false, failed = false;
   for (std::size_t it = 0; it < pde_fit_iterations; ++it) {
     const int status = gsl_multifit_nlinear_iterate(w.get());
-    // GSL_ENOPROG: no trial step lowered the cost. Its last step is then tiny whatever the fit's
-    // state, so only the gradient test (info 2), or the size of the last accepted step against
-    // the errors (below), tells a minimum from a fit that never moved.
-    stuck = status == GSL_ENOPROG;
+    // GSL_ENOPROG: no trial step lowered the cost; the distance to the minimum (below) says
+    // whether that is because the fit is there.
+    const bool stuck = status == GSL_ENOPROG;
     if (status != GSL_SUCCESS && !stuck) {
       failed = true;
       break;
     }
-    if (!stuck) {
-      double now[2];
-      ln_position(now);
-      last_step[0] = std::abs(now[0] - before[0]);
-      last_step[1] = std::abs(now[1] - before[1]);
-      before[0] = now[0], before[1] = now[1];
-    }
     int info = 0;
     converged = gsl_multifit_nlinear_test(pde_fit_xtol, pde_fit_gtol, pde_fit_ftol, &info,
-                                          w.get()) == GSL_SUCCESS &&
-                (!stuck || info == 2);
+                                          w.get()) == GSL_SUCCESS;
     if (converged || stuck) break;
   }
   out.pde_solves = data.solves;
@@ -230,17 +206,38 @@ PdeFit fit_pde(const Case& c, double h, const std::vector<double>& phi0,
   const double s2 = chisq / static_cast<double>(n - p);
   // A rank-deficient Jacobian (the history does not depend on q or D) has no covariance. The
   // errors in x carry to ln q and ln D by the box's slope, and to q and D by q and D.
-  if (!out.at_bound && !failed &&
-      gsl_multifit_nlinear_covar(gsl_multifit_nlinear_jac(w.get()), 0.0, covar.get()) ==
-          GSL_SUCCESS) {
+  const gsl_matrix* J = gsl_multifit_nlinear_jac(w.get());
+  const bool have_covar = !out.at_bound && !failed &&
+                          gsl_multifit_nlinear_covar(J, 0.0, covar.get()) == GSL_SUCCESS;
+  if (have_covar) {
     out.q_se = out.q * std::abs(ln_q.slope(xq)) * std::sqrt(s2 * gsl_matrix_get(covar.get(), 0, 0));
     out.D_se = out.D * std::abs(ln_D.slope(xD)) * std::sqrt(s2 * gsl_matrix_get(covar.get(), 1, 1));
   }
-  // Stuck after moving, with a last step far inside the errors: the minimum, to within them.
-  if (stuck && !converged && out.q_se > 0 && out.D_se > 0 &&
-      last_step[0] < pde_fit_step_of_error * out.q_se / out.q &&
-      last_step[1] < pde_fit_step_of_error * out.D_se / out.D)
-    converged = true;
+  // The estimated distance to the minimum (MINUIT's EDM): the Gauss-Newton step from here,
+  // -(J^T J)^-1 J^T f, squared in units of the error ellipse, g^T (J^T J)^-1 g / s^2 with
+  // g = J^T f. The fit is converged when that is within pde_fit_edm_sigma of a standard error,
+  // whichever way GSL stopped: its step test also passes on a plateau far from the minimum
+  // (18-96 error units, found in review), and its gradient test fails at the minimum on the
+  // solver's noise (the quick case on 200 cells: unconverged 2.5e-8 of chi^2 from it, and the
+  // verdict's PDE lost D). A history without noise has errors of almost 0 and so any EDM: there
+  // the fit is converged when that step, in ln q and ln D, is below what the solver resolves (a
+  // hundredth of the Jacobian's difference step).
+  bool resolved = false;
+  if (have_covar) {
+    double g[2] = {0.0, 0.0};
+    gsl_vector_view gv = gsl_vector_view_array(g, p);
+    gsl_blas_dgemv(CblasTrans, 1.0, J, gsl_multifit_nlinear_residual(w.get()), 0.0, &gv.vector);
+    double quad = 0.0, dx[2] = {0.0, 0.0};
+    for (std::size_t r = 0; r < p; ++r)
+      for (std::size_t k = 0; k < p; ++k) {
+        quad += g[r] * gsl_matrix_get(covar.get(), r, k) * g[k];
+        dx[r] += gsl_matrix_get(covar.get(), r, k) * g[k];
+      }
+    out.edm = s2 > 0 ? quad / s2 : HUGE_VAL;
+    resolved = std::max(std::abs(ln_q.slope(xq) * dx[0]), std::abs(ln_D.slope(xD) * dx[1])) <
+               0.01 * data.step;
+  }
+  converged = !failed && (out.edm <= pde_fit_edm_sigma * pde_fit_edm_sigma || resolved);
   out.converged = converged && !failed && !out.at_bound;
   return out;
 }

@@ -352,3 +352,32 @@ TEST_CASE("PDE fit: a noisy history converges alike on 100, 200 and 400 cells", 
     }
   }
 }
+
+TEST_CASE("PDE fit: converged means at the minimum, whichever way GSL stopped", "[pipeline]") {
+  // Found in review: a start 30x too large stalled (no step lowered the cost) 1e-6 from the
+  // minimum and was called unconverged; starts 0.1x and 60x on a plateau passed GSL's step test
+  // at q 40x the truth, with errors 1000x q, and were called converged.
+  const double h = 10.0, q = 0.05, D = 0.02;
+  const std::vector<double> phi0(compare_cells, 0.25);
+  std::vector<double> times;
+  for (int k = 1; k <= 10; ++k) times.push_back(0.1 * k * h / q);
+  std::vector<double> target = pde_history(pde_case(), q, D, h, times);
+  for (std::size_t i = 0; i < target.size(); ++i)
+    target[i] += 0.01 * std::sin(12.9898 * i + 78.233 * (i % 7));
+  int converged = 0;
+  for (const int cells : {100, 200, 400})
+    for (const double q0 : {0.1 * q, 0.5 * q, 30 * q, 60 * q}) {
+      INFO(cells << " cells, q0 = " << q0);
+      const Case c = read_case_text("[pde]\ncells = " + std::to_string(cells) + "\n", "grid");
+      const PdeFit fit = fit_pde(c, h, phi0, times, target, q0);
+      if (!fit.converged) continue;
+      ++converged;
+      CHECK(fit.edm <= 0.01);
+      CHECK(std::abs(fit.q - q) < 3 * fit.q_se + 2e-3 * q);
+      CHECK(std::abs(fit.D - D) < 3 * fit.D_se + 2e-2 * D);
+    }
+  // The 100-cell fit from 30 q that stalled at the minimum is among them.
+  const Case c100 = read_case_text("[pde]\ncells = 100\n", "grid");
+  CHECK(fit_pde(c100, h, phi0, times, target, 30 * q).converged);
+  CHECK(converged >= 6);
+}

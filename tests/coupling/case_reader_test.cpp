@@ -130,6 +130,7 @@ TEST_CASE("nearest key suggestions", "[case]") {
   // Outside its table: the same key in its table.
   CHECK(sift::coupling::nearest_key("restitution") == "dem.restitution");
   CHECK(sift::coupling::nearest_key("dem.unit.d_s") == "dem.units.d_s");
+  CHECK(sift::coupling::nearest_key("cg.length") == "cg.windows.length");  // not dem.length
   // Far from every key: no guess (these suggested 'pde.q').
   CHECK(sift::coupling::nearest_key("axes").empty());
   CHECK(sift::coupling::nearest_key("dem.").empty());
@@ -190,4 +191,15 @@ TEST_CASE("frames of another code are not held to sift's engine rules", "[case]"
   // The scene's own rules still hold.
   CHECK_THROWS_AS(sift::coupling::read_foreign_case_text("[dem]\nwidth = 1.0\n", "io.toml"),
                   ConfigError);
+}
+
+TEST_CASE("sift run's PDE is bounded by what the case fixes, not by sift pde's defaults", "[case]") {
+  // Only D fixed: sift run's q comes from the DEM, so sift pde's default q = 1 is no part of the
+  // bound (it refused this, naming pde.diffusivity and asking for a smaller D than 0).
+  const std::string quick = "[dem]\nn_small = 300\nsize_ratio = 2.0\nlength = 10.0\nwidth = 5.0\n"
+                            "contact_time = 0.02\nt_end = 300.0\n";
+  CHECK_NOTHROW(read_case_text(quick + "[pde]\ndiffusivity = 0.0\ncells = 20000\n", "d.toml"));
+  // q fixed: bounded over dem.t_end (6e10 cells x steps at q = 1e5).
+  CHECK_THROWS_AS(read_case_text(quick + "[pde]\nq = 1e5\n", "q.toml"), ConfigError);
+  CHECK_NOTHROW(read_case_text(quick + "[pde]\nq = 0.05\n", "q.toml"));
 }

@@ -15,8 +15,10 @@ struct PdeFit {
   double q = none, D = none;
   double q_se = none, D_se = none;  // NaN where the Jacobian is rank-deficient, at a bound,
                                     // or after a failed solve
-  bool converged = false;           // GSL reached its tolerances inside the bounds (false at
-                                    // its iteration limit, at a bound, when nothing was fitted)
+  bool converged = false;           // within 0.1 standard errors of the minimum (edm <= 0.01),
+                                    // inside the bounds (false at a bound, after a failed solve,
+                                    // when nothing was fitted)
+  double edm = none;                // estimated distance to the minimum, squared error units
   bool at_bound = false;            // q or D ended at the edge of what the history resolves
   int pde_solves = 0;               // PDE solves the fit made (its cost)
 };
