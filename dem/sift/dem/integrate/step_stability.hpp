@@ -3,12 +3,13 @@
 // contact time, restitution, tangential ratios and time step allow, decided before a run.
 //
 // The step (velocity_verlet.hpp) evaluates the dashpots and the tangential spring's increment
-// with the half-step velocities. For one linear mode x'' = -w^2 x - g x' the step is the map
-//   v' = v + a dt/2,  x <- x + v' dt,  a <- -w^2 x - g v',  v <- v' + a dt/2
-// on (x, v, a), stable iff its spectral radius is at most 1: undamped up to w dt = 2, and
-// without a spring up to g dt = 2 (the explicit dashpot overshoots beyond). Damping shrinks the
-// first limit, so a strongly damped contact is unstable at time steps where an elastic one is
-// fine.
+// with the half-step velocities. For one linear mode x'' = -w^2 x - g x', with W = (w dt)^2,
+// G = g dt and u the half-step velocity (times dt), the step is the map
+//   u <- (1 - G) u - W x,  x <- x + u
+// (trace 2 - W - G, determinant 1 - G). By Jury's conditions its spectral radius is at most 1
+// exactly when W + 2G <= 4: undamped up to w dt = 2, without a spring up to g dt = 2 (the
+// explicit dashpot overshoots beyond). Damping shrinks the first limit, so a strongly damped
+// contact is unstable at time steps where an elastic one is fine.
 //
 // The modes of a contact (LinearSpringDashpot; k and gamma are both proportional to the pair's
 // reduced mass m_ij, so every pair type has the same modes):
@@ -26,6 +27,8 @@ namespace sift::dem {
 
 // The spectral radius of one step for the mode (w dt, g dt).
 double step_amplification(double w_dt, double g_dt);
+// The largest dt at which the mode (w, g) is stable: the root of (w dt)^2 + 2 g dt = 4.
+double stable_step_limit(double w, double g);
 
 inline constexpr double packing_mode_factor = 2.5;
 
