@@ -504,11 +504,11 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where, b
   // the DEM's, the seeded PDE then runs on pde.depth. Without it the file's heights would be read
   // on a depth it was not written for.
   if (!c.is_given("pde.depth"))
-    for (const char* k : {"pde.q_file", "pde.diffusivity_file", "pde.initial.file"})
-      if ((std::string(k) == "pde.q_file" && !c.pde_q_file.empty()) ||
-          (std::string(k) == "pde.diffusivity_file" && !c.pde_D_file.empty()) ||
-          (std::string(k) == "pde.initial.file" && !c.pde_initial_file.empty()))
-        check.fail(k, "a profile file without pde.depth: its z are heights on [0, pde.depth]",
+    for (const auto& [key, file] : {std::pair{"pde.q_file", &c.pde_q_file},
+                                    std::pair{"pde.diffusivity_file", &c.pde_D_file},
+                                    std::pair{"pde.initial.file", &c.pde_initial_file}})
+      if (!file->empty())
+        check.fail(key, "a profile file without pde.depth: its z are heights on [0, pde.depth]",
                    "give pde.depth (in sift run the seeded PDE then runs on it, not on the "
                    "DEM's depth)");
   check_pde_work(c, check);
@@ -632,33 +632,41 @@ std::string upgraded_case_text(const std::string& stored) {
   return stored.starts_with(case_text_marker) ? stored : without_run_ignored_pde_keys(stored);
 }
 
-std::string comparable_case_text(const std::string& text) {
-  std::string out, line;
-  bool in_limits = false;
-  std::istringstream in(text);
-  while (std::getline(in, line)) {
-    if (line.starts_with("[")) in_limits = line.starts_with("[limits]");
-    if (in_limits || line.starts_with("threads = ") || line.starts_with("#")) continue;
-    out += line + "\n";
+std::string without_case_lines(
+    const std::string& text,
+    const std::function<bool(std::string_view table, std::string_view line)>& drop) {
+  std::string out, table;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    std::size_t end = text.find('\n', at);
+    end = end == std::string::npos ? text.size() : end + 1;
+    const std::string_view line(text.data() + at, end - at);
+    if (const std::string_view bare = line.substr(0, line.find('\n'));
+        bare.size() > 2 && bare.front() == '[' && bare.back() == ']')
+      table = std::string(bare.substr(1, bare.size() - 2));
+    if (!drop(table, line)) out.append(line);
+    at = end;
   }
   return out;
 }
 
+std::string comparable_case_text(const std::string& text) {
+  return without_case_lines(text, [](std::string_view table, std::string_view line) {
+    return table == "limits" || line.starts_with("threads = ") || line.starts_with("#");
+  });
+}
+
 std::string without_run_ignored_pde_keys(const std::string& stored) {
-  // The keys sift run ignored before, by table (format_case writes [table] headers).
-  const std::map<std::string, std::vector<std::string>> ignored = {
+  // The keys sift run ignored before, by table.
+  const std::map<std::string, std::vector<std::string>, std::less<>> ignored = {
       {"pde", {"q", "diffusivity", "depth", "q_file", "diffusivity_file"}},
       {"pde.initial", {"kind", "phi_large", "file"}}};
-  std::string out, table;
-  std::istringstream in(stored);
-  for (std::string line; std::getline(in, line);) {
-    if (line.size() > 2 && line.front() == '[' && line.back() == ']') table = line.substr(1, line.size() - 2);
-    bool drop = false;
-    if (const auto it = ignored.find(table); it != ignored.end())
-      for (const std::string& key : it->second) drop = drop || line.starts_with(key + " = ");
-    if (!drop) out += line + "\n";
-  }
-  return out;
+  return without_case_lines(stored, [&](std::string_view table, std::string_view line) {
+    const auto it = ignored.find(table);
+    if (it == ignored.end()) return false;
+    return std::any_of(it->second.begin(), it->second.end(),
+                       [&](const std::string& key) { return line.starts_with(key + " = "); });
+  });
 }
 
 std::string case_reference_markdown() {

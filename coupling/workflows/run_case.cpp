@@ -121,21 +121,6 @@ dem::SettleResult settle(dem::Engine& engine, const Case& c, bool quiet) {
 // The texts are compared as comparable_case_text makes them (no threads, no comments, no
 // [limits]); the stored text is not read as a case again, which would resolve its file paths
 // from the checkpoint's folder.
-// The text without the lines (each with its newline) for which drop(line) holds.
-template <class Drop>
-std::string without_lines(const std::string& text, Drop drop) {
-  std::string out;
-  std::size_t at = 0;
-  while (at < text.size()) {
-    std::size_t end = text.find('\n', at);
-    end = end == std::string::npos ? text.size() : end + 1;
-    const std::string_view line(text.data() + at, end - at);
-    if (!drop(line)) out.append(line);
-    at = end;
-  }
-  return out;
-}
-
 // Keys that format_case writes since a later version: a checkpoint's case without the key's line
 // was made before it existed, that is with the behaviour its default keeps. Such a line of the
 // present case is dropped for the comparison when it holds the default; any other value is a
@@ -145,7 +130,8 @@ std::string without_keys_added_since(const std::string& stored_case, const std::
   if (stored_case.find("\nlever_arm = ") != std::string::npos) return now;
   const std::string lever =
       c.engine == DemEngine::lammps ? "lever_arm = \"lammps\"\n" : "lever_arm = \"contact\"\n";
-  return without_lines(now, [&](std::string_view line) { return line == lever; });
+  return without_case_lines(now,
+                            [&](std::string_view, std::string_view line) { return line == lever; });
 }
 
 // Lines that format_case wrote before a later version and writes no more: the keys whose
@@ -161,7 +147,7 @@ std::string without_keys_dropped_since(const std::string& stored_case, const Cas
     if (spec.default_by_subcommand && !c.is_given(spec.key))
       dropped.push_back(fmt::format("{} = {}\n", spec.key.substr(spec.key.rfind('.') + 1),
                                     spec.get(defaults)));
-  return without_lines(stored_case, [&](std::string_view line) {
+  return without_case_lines(stored_case, [&](std::string_view, std::string_view line) {
     return std::find(dropped.begin(), dropped.end(), line) != dropped.end();
   });
 }

@@ -1,7 +1,9 @@
 #pragma once
 // Reading a case: TOML file + `--set key=value` overrides -> a validated, resolved Case.
 // Every problem is a sift::ConfigError naming file:line, the key, the value and what is allowed.
+#include <functional>
 #include <string>
+#include <string_view>
 #include <toml++/toml.h>
 #include <vector>
 
@@ -32,6 +34,13 @@ inline constexpr const char* case_text_marker = "# sift case text 2\n";
 std::string upgraded_case_text(const std::string& stored);
 // The text without those lines, whatever its marker.
 std::string without_run_ignored_pde_keys(const std::string& text);
+
+// A resolved case text without the lines (each with its newline) for which drop(table, line)
+// holds; `table` is the [header] the line stands under ("" before the first; a header line is
+// under its own table).
+std::string without_case_lines(
+    const std::string& text,
+    const std::function<bool(std::string_view table, std::string_view line)>& drop);
 
 // A resolved case text as a comparison of two runs needs it: without comments, without the
 // `threads = N` lines (dem.threads, cg.threads: a run continued on other cores is the same run)
