@@ -19,6 +19,7 @@
 #include "sift/cg/accumulator.hpp"
 #include "sift/cg/contact_point.hpp"
 #include "sift/cg/moments.hpp"
+#include "sift/cg/sample_cost.hpp"
 
 namespace cg = sift::cg;
 using namespace sift::cg;
@@ -137,6 +138,37 @@ int profile(const cg::Frame& f, int n) {
   return 0;
 }
 
+// Binned against point by point (sample_cost.hpp), Lucy w = 1 on ever finer grids, 1 thread:
+// each route forced, and the one sample_moments picks from the frame's counts.
+void routes(const cg::Frame& f) {
+  std::string table =
+      "Point terms binned by cell or summed point by point (`bench/cg_cost.cpp`), the same frame, "
+      "Lucy w = 1, 1 thread: median of 11 samples each; 1-minute load average at the start " +
+      sift::bench::load_average() + ".\n\n"
+      "| dz | nz | binned ms / sample | point by point ms / sample | picked | modelled ms (picked) |\n"
+      "|---|---|---|---|---|---|\n";
+  for (double dz : {0.1, 0.05, 0.025, 0.0125, 0.005}) {
+    cg::CgParams p;
+    p.dz = dz;
+    const ProfileGrid g = make_grid(p, f);
+    double ms[2];
+    for (int r = 0; r < 2; ++r) {
+      Moments m;
+      MomentWorkspace work;
+      work.route = r == 0 ? MomentWorkspace::Route::binned : MomentWorkspace::Route::direct;
+      sample_moments(f, p, g, m, work);  // warm-up
+      ms[r] = median_ms([&] { sample_moments(f, p, g, m, work); }, 11).wall_ms;
+    }
+    const cg::SampleCost c = cg::sample_cost(p, static_cast<double>(f.size() + f.contacts.size()),
+                                             static_cast<double>(g.nz), 1);
+    fmt::print("cg_cost routes dz={} nz={} binned_ms={:.2f} direct_ms={:.2f} picked={} model_ms={:.2f}\n",
+               dz, g.nz, ms[0], ms[1], c.binned ? "binned" : "direct", 1e3 * c.seconds);
+    table += fmt::format("| {} | {} | {:.2f} | {:.2f} | {} | {:.2f} |\n", dz, g.nz, ms[0], ms[1],
+                         c.binned ? "binned" : "point by point", 1e3 * c.seconds);
+  }
+  sift::bench::update_performance_section("cg_routes", table);
+}
+
 int main(int argc, char** argv) {
   sift::bench::take_write_docs_flag(argc, argv);
   const cg::Frame f = paper_frame();
@@ -188,4 +220,5 @@ int main(int argc, char** argv) {
                          acc_ms.wall_ms);
   }
   sift::bench::update_performance_section("cg_cost", table);
+  routes(f);
 }

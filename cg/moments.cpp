@@ -19,7 +19,8 @@
 // support, and as a step (C at every node above z_p + cutoff, where L = 1 exactly) through one
 // prefix sum per channel at the end. For kernels with polynomial halves on a grid with a whole
 // number of nodes per cutoff (Lucy's default), the point terms are binned by cell instead and
-// evaluated once per node at the end (binned_points.hpp): the same sums, a few times cheaper.
+// evaluated once per node at the end (binned_points.hpp): the same sums, a few times cheaper on
+// the default grid, and quadratic in 1/dz on fine ones; sample_cost.hpp picks the cheaper route.
 //
 // Wall partners (base particles and the floor wall, set W) carry the extended stress: the line runs
 // from r_i to c_ij and then straight down from c_ij to -infinity, so the boundary force enters the
@@ -41,6 +42,7 @@
 #endif
 
 #include "sift/cg/binned_points.hpp"
+#include "sift/cg/sample_cost.hpp"
 #include "sift/cg/deposits.hpp"
 #include "sift/cg/kernels/kernel.hpp"
 #include "sift/cg/kernels/line_integral.hpp"
@@ -92,8 +94,9 @@ double max_abs(const Coef& c) {
 template <class K>
 class FrameSampler {
  public:
+  // `binned`: the point terms go through the bins (sample_cost(): only where applies() holds).
   FrameSampler(const K& kernel, const Frame& frame, const CgParams& params, Moments& out,
-               MomentWorkspace::Thread& w)
+               MomentWorkspace::Thread& w, bool binned)
       : k_(kernel),
         f_(frame),
         split_(params.split),
@@ -129,7 +132,7 @@ class FrameSampler {
     vbuf_.resize(padded);
     dbuf_.resize(padded);
     if constexpr (PolynomialKernel<K>)
-      if (BinnedPoints::applies(kernel, out.grid.dz)) {
+      if (binned) {
         bins_ = &w.bins;
         bins_->setup(kernel, out.grid, bin_functions());
         bins_->set_zero();
@@ -594,11 +597,18 @@ void sample_moments(const Frame& frame, const CgParams& params, const ProfileGri
   }
   with_kernel(params.kernel, params.width, [&](const auto& kernel) {
     using Sampler = FrameSampler<std::decay_t<decltype(kernel)>>;
+    // Binned or direct, whichever is cheaper for this frame on this grid (sample_cost.hpp).
+    using Route = MomentWorkspace::Route;
+    const bool binned =
+        work.route == Route::cheapest
+            ? sample_cost(params, static_cast<double>(frame.size() + frame.contacts.size()),
+                          static_cast<double>(g.nz), nt).binned
+            : work.route == Route::binned && binnable(params);
     std::vector<std::unique_ptr<Sampler>> samplers;
     std::vector<Sampler*> all;
     for (int t = 0; t < nt; ++t) {
       auto& w = work.threads[static_cast<std::size_t>(t)];
-      samplers.push_back(std::make_unique<Sampler>(kernel, frame, params, t == 0 ? out : w.partial, w));
+      samplers.push_back(std::make_unique<Sampler>(kernel, frame, params, t == 0 ? out : w.partial, w, binned));
       all.push_back(samplers.back().get());
     }
     const std::size_t nc = frame.contacts.size(), np = frame.size();

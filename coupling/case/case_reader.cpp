@@ -15,6 +15,7 @@
 
 #include "sift/cg/accumulator.hpp"
 #include "sift/coupling/case/case_schema.hpp"
+#include "sift/coupling/case/case_summary.hpp"
 #include "sift/dem/scene/chute_scene.hpp"
 #include "sift/continuum/integrators/time_integrators.hpp"
 #include "sift/continuum/schemes/segregation_rhs.hpp"
@@ -377,13 +378,9 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where, b
                "stop + length <= dem.t_end");
   if (cg.dz > cg.width) check.fail("cg.dz", "coarser than the kernel width", "<= cg.width");
   {
-    // The profiles span the packing's height (loose fill at its largest) plus the base and two
-    // kernel cutoffs; every window keeps its blocks' sums and fields on every node (all of
-    // them, to the end of the run), and the overlap record one value per window length.
-    const double v_flow = (d.n_small + d.n_large * std::pow(d.size_ratio, 3)) * M_PI / 6.0;
-    const double height = v_flow / (d.fill_fraction * d.length * d.width) + d.base_layers +
-                          d.size_ratio + 6 * cg.width;
-    const double nodes = height / cg.dz;
+    // Every window keeps its blocks' sums and fields on every profile node (all of them, to the
+    // end of the run), and the overlap record one value per window length.
+    const double nodes = estimated_profile_nodes(c);
     const double windows = (cg.windows.stop - cg.windows.start) / cg.windows.length + 2;
     const double per = cg::held_values_per_node_window(cg.blocks);
     const double intervals = d.t_end / cg.windows.length;
@@ -415,6 +412,27 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where, b
                fmt::format("shorter than cg.sample_interval = {}: no sample would fall in it",
                            c.units.to_user(cg.sample_interval, Dim::time)),
                "t1 - t0 >= cg.sample_interval");
+  {
+    // The coarse-graining's time: with cg.dz = 0.001 and a sample every step it was 22 s a sample
+    // for thousands of samples, and check said nothing.
+    const CgWork w = estimated_cg_work(c);
+    // Named: the key that moved the cost further from the defaults' (dz 0.1, a sample every
+    // 0.01; the binned cost grows as 1/dz^2).
+    const cg::CgParams defaults;
+    const double dz_factor = std::pow(defaults.dz / cg.dz, 2);
+    const double interval_factor = defaults.sample_interval / cg.sample_interval;
+    const bool name_dz = c.is_given("cg.dz") &&
+                         (!c.is_given("cg.sample_interval") || dz_factor > interval_factor);
+    if (!(w.terms <= c.limits.max_cg_kernel_terms))
+      check.fail(name_dz ? "cg.dz" : "cg.sample_interval",
+                 fmt::format("about {:.3g} samples x {:.3g} kernel terms ({:.3g} profile nodes, "
+                             "{:.3g} particles and contacts) = {:.3g}, more than "
+                             "limits.max_cg_kernel_terms = {:.3g} (about {:.2g} h)",
+                             w.samples, w.terms / w.samples, w.nodes, w.items, w.terms,
+                             c.limits.max_cg_kernel_terms, w.seconds / 3600),
+                 "a coarser cg.dz or a longer cg.sample_interval, or raise "
+                 "limits.max_cg_kernel_terms");
+  }
 
   auto& o = c.output;
   if (o.frames_interval > 0 && o.frames_interval < d.time_step * (1 - eps))

@@ -558,6 +558,11 @@ std::vector<KeySpec> build_schema() {
                      [](Case& c) -> double& { return c.limits.max_pde_cell_steps; }, positive(),
                      "refuse a sift pde solve whose explicit integrator would take more cells x "
                      "steps (pde.cells x pde.t_end / its CFL step)"));
+  k.push_back(number("limits.max_cg_kernel_terms", Dim::none,
+                     [](Case& c) -> double& { return c.limits.max_cg_kernel_terms; }, positive(),
+                     "refuse a run whose coarse-graining evaluates more kernel terms over all its "
+                     "samples (each sample: its points x the 2 cutoff / cg.dz nodes of their "
+                     "support, or the binned equivalent; about 2.6 ns each, 1e13 is about 7 h)"));
 
   k.push_back(number("verify.l1_max", Dim::none, [](Case& c) -> double& { return c.verify.l1_max; },
                      positive(), "largest window-mean L1 distance of DEM and PDE phi_l profiles"));

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "sift/cg/sample_cost.hpp"
+#include "sift/cg/kernels/kernel.hpp"
 #include "sift/coupling/case/case_summary.hpp"
 
 namespace sift::coupling {
@@ -57,6 +59,28 @@ DemWork estimated_dem_work(const Case& c) {
   return w;
 }
 
+double estimated_profile_nodes(const Case& c) {
+  const auto& d = c.dem;
+  const double v_flow = (d.n_small + d.n_large * std::pow(d.size_ratio, 3)) * std::numbers::pi / 6.0;
+  const double height = v_flow / (d.fill_fraction * d.length * d.width) + d.base_layers +
+                        d.size_ratio + 6 * c.cg.width;
+  return height / c.cg.dz;
+}
+
+CgWork estimated_cg_work(const Case& c) {
+  // Contacts per particle (base included) in a flowing chute frame: 3.7 on the paper scene's
+  // (bench/cg_cost's synthetic frame: 23 698 contacts, 6 481 particles).
+  constexpr double contacts_per_particle = 3.7;
+  CgWork w;
+  w.samples = std::floor(c.dem.t_end / c.cg.sample_interval + 1e-6) + 1;
+  w.nodes = estimated_profile_nodes(c);
+  w.items = counted_particles(c.dem) * (1 + contacts_per_particle);
+  const cg::SampleCost one = cg::sample_cost(c.cg, w.items, w.nodes, std::max(c.cg.threads, 1));
+  w.binned = one.binned;
+  w.terms = w.samples * one.terms;
+  w.seconds = w.samples * one.seconds;
+  return w;
+}
 
 std::string case_summary(const Case& c, EstimateHost host) {
   const auto& d = c.dem;
@@ -84,6 +108,12 @@ std::string case_summary(const Case& c, EstimateHost host) {
     s += "# note: this CPU has no AVX-512, so the DEM's SIMD loops run at half width: on a "
          "2-core Zen 3 (AVX2) host the soft paper case to t = 4 s took 2.1x this estimate on "
          "1 thread and 1.8x on 2 (docs/performance.md)\n";
+  const CgWork cw = estimated_cg_work(c);
+  s += fmt::format("# estimated coarse-graining wall time of the samples: {:.3g} s ({:.4g} samples "
+                   "on about {:.0f} profile nodes, point terms {}; {:.3g} kernel terms in all, at "
+                   "costs measured on a 2-core Zen 3 host)\n",
+                   cw.seconds, cw.samples, cw.nodes,
+                   cw.binned ? "binned by cell" : "point by point", cw.terms);
   const double n = counted_particles(d);
   if (d.threads > 1 && n < RunCost::gain_from_particles)
     s += fmt::format("# note: {:.0f} particles gain nothing from a second thread on the measured "

@@ -12,6 +12,8 @@
 #include "sift/cg/fields.hpp"
 #include "sift/cg/kernels/kernel.hpp"
 #include "sift/cg/kernels/line_integral.hpp"
+#include "sift/cg/moments.hpp"
+#include "sift/cg/sample_cost.hpp"
 
 using namespace sift::cg;
 using sift::small, sift::large, sift::base;
@@ -391,3 +393,33 @@ TEST_CASE("cg fields: results agree across thread counts", "[cg]") {
               Approx(db.contact_stress_dz[v][n]).margin(1e-12 * max_abs(da.contact_stress_dz[v])));
   }
 }
+
+// The binned route (cell power sums, binned_points.hpp) and the direct one (each point over its
+// support) are two evaluations of the same sums; sample_moments picks either by cost, so both must
+// give every channel, gradients included, to round-off: on a frame with interspecies, same-species
+// and base contacts, both splits, one and two threads.
+TEST_CASE("cg moments: binned and direct point terms agree", "[cg]") {
+  const Frame f = random_frame(12, 300, 20);
+  for (StressSplit split : all_splits)
+    for (int threads : {1, 2}) {
+      CgParams p = params_for(KernelKind::lucy, split, 0.1);
+      p.threads = threads;
+      REQUIRE(binnable(p));
+      const ProfileGrid g = make_grid(p, f);
+      MomentWorkspace binned_work, direct_work;
+      binned_work.route = MomentWorkspace::Route::binned;
+      direct_work.route = MomentWorkspace::Route::direct;
+      Moments binned, direct;
+      sample_moments(f, p, g, binned, binned_work, true);
+      sample_moments(f, p, g, direct, direct_work, true);
+      for (int ch = 0; ch < Moments::all_channels; ++ch) {
+        double scale = 1e-300;
+        for (long k = 0; k < g.nz; ++k) scale = std::max(scale, std::abs(direct.at(ch, k)));
+        for (long k = 0; k < g.nz; ++k) {
+          INFO("channel " << ch << " node " << k << " threads " << threads);
+          CHECK(binned.at(ch, k) == Approx(direct.at(ch, k)).margin(1e-12 * scale));
+        }
+      }
+    }
+}
+

@@ -9,6 +9,9 @@
 //
 // To rewrite the reference after a deliberate change of the arithmetic (say which in the commit):
 //   SIFT_WRITE_REFERENCE=1 build/tests/test_coupling "[reference]"
+// That runs the chute again for a new configuration; SIFT_WRITE_REFERENCE=cg keeps the stored
+// configuration, forces and spins and rewrites only the coarse-grained fields (after a change of
+// the coarse-graining alone, whose diff should then show nothing else).
 #include <catch2/catch.hpp>
 
 #include <fmt/core.h>
@@ -159,9 +162,18 @@ void read(dem::Scene& s, Table& t) {
 
 TEST_CASE("stored reference: forces and coarse-grained fields of one chute frame",
           "[reference][dem][cg]") {
-  if (std::getenv("SIFT_WRITE_REFERENCE")) {
-    const dem::Scene s = flowing_configuration();
-    write(s, evaluate(s));
+  if (const char* mode = std::getenv("SIFT_WRITE_REFERENCE")) {
+    dem::Scene s;
+    Table results;
+    if (std::string(mode) == "cg") {
+      read(s, results);
+      for (const auto& [name, values] : evaluate(s))
+        if (name.rfind("cg.", 0) == 0) results[name] = values;
+    } else {
+      s = flowing_configuration();
+      results = evaluate(s);
+    }
+    write(s, results);
     WARN("wrote " << reference_file.string());
     return;
   }

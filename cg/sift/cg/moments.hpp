@@ -57,6 +57,10 @@ struct Moments {
 // increments, node buffers, the thread's partial moments); reusing one workspace across samples
 // avoids reallocating it every time.
 struct MomentWorkspace {
+  // How point terms are summed: the cheaper route for each frame (sample_cost.hpp), or one route
+  // always (tests compare the two).
+  enum class Route { cheapest, binned, direct };
+  Route route = Route::cheapest;
   using Coef = std::array<double, 9>;  // stress coefficient of L(z - z_p), index 3 alpha + beta
   struct Thread {
     std::vector<Coef> own, other;

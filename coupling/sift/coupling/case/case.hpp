@@ -70,6 +70,7 @@ struct LimitParams {
   double max_particle_steps = 1e14;  // particles x time steps (the stiff paper case: 9e11)
   double max_profile_values = 1e9;   // values the coarse-graining holds (8 bytes each: 8 GB)
   double max_pde_cell_steps = 1e10;  // cells x steps of sift pde's explicit integrator (minutes)
+  double max_cg_kernel_terms = 1e13; // the coarse-graining's kernel terms, all samples (hours)
 };
 
 // Which DEM runs the particles: sift's own engine (dem/), or LAMMPS driven through its input

@@ -25,4 +25,19 @@ struct DemWork {
 };
 DemWork estimated_dem_work(const Case& c);
 
+// Profile nodes the coarse-graining spans: the packing's height at its loosest (dem.fill_fraction)
+// plus the base, a large particle and six kernel widths, over cg.dz.
+double estimated_profile_nodes(const Case& c);
+
+// The coarse-graining's work: at most t_end / cg.sample_interval samples (every transient and
+// steady window together cover the run at most once), each of the scene's particles and about
+// contacts_per_particle contacts each on estimated_profile_nodes(), by the route the sampler
+// would take (cg/sample_cost.hpp).
+struct CgWork {
+  double samples = 0, nodes = 0, items = 0;
+  bool binned = false;
+  double terms = 0, seconds = 0;  // all samples
+};
+CgWork estimated_cg_work(const Case& c);
+
 }  // namespace sift::coupling
