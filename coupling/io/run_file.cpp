@@ -73,19 +73,31 @@ std::string beside_run_file(const std::string& run_file, const std::string& suff
   return p + suffix;
 }
 
-bool made_from_case(const std::string& path, const Case& c) {
+RunFileCase run_file_case(const std::string& path, const Case& c) {
   h5::File f(path, h5::File::Mode::read_only);
   const h5::Group root = f.root();
-  if (!root.has_attr("case_toml")) return false;
+  if (!root.has_attr("case_toml")) return RunFileCase::other;
   try {
-    const Case stored = read_case_text(upgraded_case_text(root.attr_string("case_toml")), path,
+    const std::string text = root.attr_string("case_toml");
+    const Case stored = read_case_text(upgraded_case_text(text), path,
                                        {"dem.threads=" + std::to_string(c.dem.threads)});
+    const std::string stored_case = comparable_case_text(format_case(stored));
+    const std::string now = format_case(c);
+    if (stored_case == comparable_case_text(now)) return RunFileCase::same;
     // A file made before sift run honoured [pde]'s q, D, depth and initial state holds an analysis
-    // without them: not this case's where it gives them (upgraded_case_text read them as not given).
-    return comparable_case_text(format_case(stored)) == comparable_case_text(format_case(c));
+    // without them (upgraded_case_text read them as not given): not this case's where it gives
+    // them, though everything else is.
+    if (!text.starts_with(case_text_marker) &&
+        stored_case == comparable_case_text(without_run_ignored_pde_keys(now)))
+      return RunFileCase::analysis_without_pde_keys;
+    return RunFileCase::other;
   } catch (const ConfigError&) {
-    return false;
+    return RunFileCase::other;
   }
+}
+
+bool made_from_case(const std::string& path, const Case& c) {
+  return run_file_case(path, c) == RunFileCase::same;
 }
 
 }  // namespace sift::coupling

@@ -23,7 +23,12 @@ namespace fs = std::filesystem;
 // aside; a crosscheck started again continues where it stopped); one from another case is refused.
 bool reusable(const std::string& path, const Case& c) {
   if (!fs::exists(path)) return false;
-  if (!made_from_case(path, c))
+  const RunFileCase made = run_file_case(path, c);
+  if (made == RunFileCase::analysis_without_pde_keys)
+    throw IoError(path, "", "a run of this case made by an older sift, whose analysis ignored the "
+                            "[pde] keys the case gives (q, diffusivity, depth, their files, "
+                            "[pde.initial]): remove it to run it again, or use another -o");
+  if (made == RunFileCase::other)
     throw IoError(path, "", "a run of another case (the case or --set changed): remove it or use "
                             "another -o");
   return true;

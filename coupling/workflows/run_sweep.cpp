@@ -39,7 +39,18 @@ std::string default_dir(const std::string& sweep_file) {
 void check_existing(const Plan& plan, const std::string& dir) {
   for (const auto& p : plan.points) {
     const std::string file = run_file_of(dir, p);
-    if (fs::exists(file) && !made_from_case(file, p.resolved))
+    if (!fs::exists(file)) continue;
+    const RunFileCase made = run_file_case(file, p.resolved);
+    if (made == RunFileCase::analysis_without_pde_keys)
+      throw ConfigError(plan.sweep_file, 0, "", "",
+                        fmt::format("{} is run {} of this sweep, made by an older sift whose "
+                                    "analysis ignored the [pde] keys that the run gives (q, "
+                                    "diffusivity, depth, their files, [pde.initial]): its DEM is "
+                                    "this run's, its verdict is not",
+                                    file, p.name),
+                        "remove it, and the sweep runs that point again; or another output "
+                        "folder (-o)");
+    if (made == RunFileCase::other)
       throw ConfigError(plan.sweep_file, 0, "", "",
                         fmt::format("{} exists but was made from another case than run {} of this "
                                     "sweep", file, p.name),

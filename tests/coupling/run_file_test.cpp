@@ -56,3 +56,41 @@ TEST_CASE("commit renames, and an existing output needs force", "[runfile]") {
   CHECK(f.root().read_double("x") == std::vector<double>{2.0});
   fs::remove(path);
 }
+
+// A run file's case tells a rerun of the same case from another case, and a run made before sift
+// run honoured [pde]'s q, D, depth and initial state (whose text carries no marker and every
+// key's value, and whose analysis ignored those) from both: that is what a sweep or crosscheck
+// tells its user when it finds one (DESIGN §6).
+TEST_CASE("a run file's case: same, another, or an analysis without [pde]'s keys", "[runfile]") {
+  using sift::coupling::RunFileCase;
+  using sift::coupling::read_case_text;
+  const std::string path = temp_path("sift_made_from");
+  const std::string base = "[dem]\nangle = 24.0\n";
+  const auto plain = read_case_text(base, "study.toml");
+  const auto with_q = read_case_text(base + "[pde]\nq = 0.3\n", "study.toml");
+  auto write = [&](const std::string& case_text) {
+    fs::remove(path);
+    RunFile rf(path, false);
+    rf.write_header(plain);
+    rf.root().set_attr("case_toml", case_text);
+    rf.commit();
+  };
+  // As the older sift stored it: no marker, and [pde]'s q, D, depth and initial state as values.
+  std::string old = sift::coupling::format_case(plain);
+  const std::string marker = sift::coupling::case_text_marker;
+  REQUIRE(old.starts_with(marker));
+  old.erase(0, marker.size());
+  const std::size_t pde = old.find("[pde]\n");
+  REQUIRE(pde != std::string::npos);
+  old.insert(pde + 6, "q = 1.0\ndiffusivity = 0.0\ndepth = 1.0\n");
+  write(old);
+  CHECK(sift::coupling::run_file_case(path, plain) == RunFileCase::same);
+  CHECK(sift::coupling::run_file_case(path, with_q) == RunFileCase::analysis_without_pde_keys);
+  CHECK(sift::coupling::run_file_case(path, read_case_text("[dem]\nangle = 23.0\n[pde]\nq = 0.3\n",
+                                                           "study.toml")) == RunFileCase::other);
+  // Written by this sift, without q: a case that gives q is another case.
+  write(sift::coupling::format_case(plain));
+  CHECK(sift::coupling::run_file_case(path, plain) == RunFileCase::same);
+  CHECK(sift::coupling::run_file_case(path, with_q) == RunFileCase::other);
+  fs::remove(path);
+}

@@ -58,4 +58,10 @@ std::string utc_timestamp();
 // equivalent realisation of the same flow. A file whose case cannot be read is not of c.
 bool made_from_case(const std::string& path, const Case& c);
 
+// What made_from_case's "no" means, for the message: another case, or this case's DEM run by a
+// sift from before `sift run` honoured [pde]'s q, D, depth and initial state (DESIGN §6), whose
+// analysis therefore ignored the ones that `c` gives.
+enum class RunFileCase { same, other, analysis_without_pde_keys };
+RunFileCase run_file_case(const std::string& path, const Case& c);
+
 }  // namespace sift::coupling
