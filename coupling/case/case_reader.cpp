@@ -480,17 +480,7 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where, b
                  "\"auto\" or \"cvode\" with pde.scheme = \"central4\"");
     if (c.is_given("pde.cells") && p.cells < 4)
       check.fail("pde.cells", "central4's stencil spans 4 cells", ">= 4 with pde.scheme = \"central4\"");
-    // sift pde solves with pde.diffusivity (sift run with its fitted D, and without central4
-    // where no D was fitted), so the key must allow the solve.
-    if (!(p.D > 0) && c.pde_D_file.empty())
-      check.fail("pde.diffusivity", "central4 needs diffusion",
-                 "> 0 (or pde.diffusivity_file) with pde.scheme = \"central4\"");
   }
-  // Central fluxes have no dissipation of their own: without diffusion (cell Peclet number
-  // infinite) they oscillate without bound and the solution leaves [0, 1], then turns NaN.
-  if (p.scheme == continuum::Scheme::central && !(p.D > 0) && c.pde_D_file.empty())
-    check.fail("pde.diffusivity", "central fluxes without diffusion are unstable",
-               "> 0 (or pde.diffusivity_file) with pde.scheme = \"central\", or another scheme");
   const bool profile = p.initial.kind == continuum::InitialKind::profile;
   if (profile && c.pde_initial_file.empty())
     check.fail("pde.initial.kind", "a profile needs pde.initial.file", "set pde.initial.file");
@@ -517,6 +507,22 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where, b
                  : prof == &p.q_profile     ? "pde.q_file"
                                             : "pde.diffusivity_file",
                  "profile does not cover [0, pde.depth]", "z from 0 to depth");
+  }
+  // Central fluxes have no dissipation of their own: without diffusion (cell Peclet number
+  // infinite) they oscillate without bound and the solution leaves [0, 1], then turns NaN; and
+  // central4 means nothing without it. sift pde solves with the case's D (sift run with its fitted
+  // D, and falls back to MUSCL where none was fitted), so the case's D must allow the solve: a
+  // diffusivity file of zeros no more than pde.diffusivity = 0 (it passed, and the solve failed
+  // with exit 3 naming no key).
+  if ((p.scheme == continuum::Scheme::central || p.scheme == continuum::Scheme::central4) &&
+      !continuum::SegregationRhs(p).has_diffusion()) {
+    const char* scheme = p.scheme == continuum::Scheme::central ? "central" : "central4";
+    check.fail(c.pde_D_file.empty() ? "pde.diffusivity" : "pde.diffusivity_file",
+               fmt::format("{} fluxes need diffusion{}", scheme,
+                           c.pde_D_file.empty() ? "" : ": every D in the file is 0"),
+               fmt::format("D > 0 (pde.diffusivity, or pde.diffusivity_file with some D > 0) "
+                           "with pde.scheme = \"{}\", or another scheme",
+                           scheme));
   }
   // A profile file's z are heights on [0, pde.depth]; in sift run, where the depth is otherwise
   // the DEM's, the seeded PDE then runs on pde.depth. Without it the file's heights would be read
