@@ -229,6 +229,29 @@ std::string given_or_first(const Case& c, const Checker& check,
   return *keys.begin();
 }
 
+// The key a bound on a product names when several of its factors are given: a key set by --set
+// before one the case gives (the likely typo), and of those the one whose value multiplies the
+// product most against a unit value (--set pde.depth=1e-12 beside pde.q = 1 names the depth).
+struct KeyFactor {
+  const char* key;
+  double factor;  // how much the key's value multiplies the product, against a value of 1
+};
+std::string likeliest_key(const Case& c, const Checker& check, std::initializer_list<KeyFactor> keys) {
+  auto by_set = [&](const char* k) {
+    const auto it = check.where.find(k);
+    return it != check.where.end() && it->second.file == "--set";
+  };
+  for (int pass = 0; pass < 2; ++pass) {
+    const char* best = nullptr;
+    double most = 0.0;
+    for (const KeyFactor& k : keys)
+      if ((pass == 0 ? by_set(k.key) : c.is_given(k.key)) && (!best || k.factor > most))
+        best = k.key, most = k.factor;
+    if (best) return best;
+  }
+  return keys.begin()->key;
+}
+
 // What a PDE solve implies: time scales that the integrators can step at all and the explicit
 // integrator's work against limits.max_pde_cell_steps. Beyond these the solve failed in SUNDIALS
 // (exit 3, no key named) or ran for hours. `time_key`: the key that set p.t_end.
@@ -243,11 +266,13 @@ void check_pde_solve(const Case& c, const Checker& check, const continuum::PdePa
   const char* q_key = c.pde_q_file.empty() ? "pde.q" : "pde.q_file";
   const char* D_key = c.pde_D_file.empty() ? "pde.diffusivity" : "pde.diffusivity_file";
   if (!(transits <= max_time_scales))
-    check.fail(given_or_first(c, check, {q_key, "pde.depth", time_key}),
+    check.fail(likeliest_key(c, check, {{q_key, rhs.max_abs_q()}, {"pde.depth", 1.0 / p.h},
+                                        {time_key, p.t_end}}),
                fmt::format("{}: |q| t_end / depth = {:.3g} transits of the layer", which, transits),
                fmt::format("at most {:.0e} (the steady state comes after about one)", max_time_scales));
   if (!(diffusions <= max_time_scales))
-    check.fail(given_or_first(c, check, {D_key, "pde.depth", time_key}),
+    check.fail(likeliest_key(c, check, {{D_key, rhs.max_D()}, {"pde.depth", 1.0 / (p.h * p.h)},
+                                        {time_key, p.t_end}}),
                fmt::format("{}: D t_end / depth^2 = {:.3g} diffusion times of the layer", which,
                            diffusions),
                fmt::format("at most {:.0e}", max_time_scales));

@@ -203,3 +203,21 @@ TEST_CASE("sift run's PDE is bounded by what the case fixes, not by sift pde's d
   CHECK_THROWS_AS(read_case_text(quick + "[pde]\nq = 1e5\n", "q.toml"), ConfigError);
   CHECK_NOTHROW(read_case_text(quick + "[pde]\nq = 0.05\n", "q.toml"));
 }
+
+// A bound on a product of keys names the one that made it large: with pde.q and pde.depth both
+// set, 1e12 transits of the layer come from the depth of 1e-12 (it named q, the first listed);
+// and from q where q is the outlier.
+TEST_CASE("a PDE work bound names the factor that is off", "[case]") {
+  auto refused_key = [](const std::vector<std::string>& sets) {
+    try {
+      read_case_text("[pde]\nt_end = 1.0\n", "p.toml", sets);
+    } catch (const ConfigError& e) {
+      return e.key();
+    }
+    return std::string("(accepted)");
+  };
+  CHECK(refused_key({"pde.q=1", "pde.depth=1e-12"}) == "pde.depth");
+  CHECK(refused_key({"pde.depth=1", "pde.q=1e12"}) == "pde.q");
+  CHECK(refused_key({"pde.depth=1e-3", "pde.diffusivity=1e12"}) == "pde.diffusivity");
+  CHECK(refused_key({"pde.diffusivity=1", "pde.depth=1e-6"}) == "pde.depth");
+}
