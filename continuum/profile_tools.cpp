@@ -28,6 +28,14 @@ double evaluate(const Profile& p, double z) {
   return p.value[k - 1] + s * (p.value[k] - p.value[k - 1]);
 }
 
+double max_on(const Profile& p, double a, double b) {
+  // Linear between points: the largest value is at an end or at a point (either side of a jump).
+  double m = std::max(evaluate(p, a), evaluate(p, b));
+  for (std::size_t k = 0; k < p.z.size(); ++k)
+    if (p.z[k] > a && p.z[k] < b) m = std::max(m, p.value[k]);
+  return m;
+}
+
 double average(const Profile& p, double a, double b) {
   // Between consecutive profile points the interpolant is linear (a jump, i.e. a repeated z,
   // sits at a point), so the midpoint rule on each sub-interval is exact.

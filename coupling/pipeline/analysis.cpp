@@ -5,6 +5,7 @@
 #include <limits>
 #include <utility>
 
+#include "sift/continuum/profile_tools.hpp"
 #include "sift/coupling/pipeline/pde_fit.hpp"
 #include "sift/coupling/pipeline/profile_measures.hpp"
 #include "sift/coupling/pipeline/q_routes.hpp"
@@ -176,9 +177,11 @@ Analysis analyse(const Case& c, const std::vector<cg::CgWindowResult>& windows, 
   cmp.D = a.q.pde_fit_converged ? a.q.D_pde : 0.0;
   // The case fixes what it gives (DESIGN §6); the routes and the fit are reported all the same.
   const CaseFixes fixed = pde_fixed_by_case(c);
-  // With a profile file, compare_seeded uses the profile; the summary shows its largest value.
-  auto largest = [](const continuum::Profile& prof) {
-    return prof.value.empty() ? 0.0 : *std::max_element(prof.value.begin(), prof.value.end());
+  // With a profile file, compare_seeded uses the profile; the summary shows its largest value
+  // on [0, pde.depth], where the PDE runs (profile files need pde.depth): points beyond it are
+  // no part of the solve.
+  auto largest = [&](const continuum::Profile& prof) {
+    return prof.empty() ? 0.0 : continuum::max_on(prof, 0.0, c.pde.h);
   };
   if (fixed.q) {
     cmp.q = c.pde.q_profile.empty() ? c.pde.q : largest(c.pde.q_profile);

@@ -19,6 +19,9 @@ double evaluate(const Profile& p, double z);
 // Exact average of the interpolant over [a, b] (a < b).
 double average(const Profile& p, double a, double b);
 
+// The interpolant's largest value on [a, b] (a <= b): at an end, or at a point inside.
+double max_on(const Profile& p, double a, double b);
+
 std::vector<double> cell_averages(const Profile& p, const Grid& grid);
 
 }  // namespace sift::continuum
