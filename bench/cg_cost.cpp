@@ -160,7 +160,7 @@ void routes(const cg::Frame& f) {
       ms[r] = median_ms([&] { sample_moments(f, p, g, m, work); }, 11).wall_ms;
     }
     const cg::SampleCost c = cg::sample_cost(p, static_cast<double>(f.size() + f.contacts.size()),
-                                             static_cast<double>(g.nz), 1);
+                                             static_cast<double>(g.nz), g.dz, 1);
     fmt::print("cg_cost routes dz={} nz={} binned_ms={:.2f} direct_ms={:.2f} picked={} model_ms={:.2f}\n",
                dz, g.nz, ms[0], ms[1], c.binned ? "binned" : "direct", 1e3 * c.seconds);
     table += fmt::format("| {} | {} | {:.2f} | {:.2f} | {} | {:.2f} |\n", dz, g.nz, ms[0], ms[1],

@@ -602,8 +602,8 @@ void sample_moments(const Frame& frame, const CgParams& params, const ProfileGri
     const bool binned =
         work.route == Route::cheapest
             ? sample_cost(params, static_cast<double>(frame.size() + frame.contacts.size()),
-                          static_cast<double>(g.nz), nt).binned
-            : work.route == Route::binned && binnable(params);
+                          static_cast<double>(g.nz), g.dz, nt).binned
+            : work.route == Route::binned && binnable(params.kernel, params.width, g.dz);
     std::vector<std::unique_ptr<Sampler>> samplers;
     std::vector<Sampler*> all;
     for (int t = 0; t < nt; ++t) {

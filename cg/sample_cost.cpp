@@ -15,21 +15,22 @@ constexpr double direct_point_node_s = 2.6e-9;
 constexpr double item_s = 60e-9;
 }  // namespace
 
-bool binnable(const CgParams& p) {
-  return with_kernel(p.kernel, p.width,
-                     [&](const auto& k) { return BinnedPoints::applies(k, p.dz); });
+bool binnable(KernelKind kernel, double width, double dz) {
+  return with_kernel(kernel, width, [&](const auto& k) { return BinnedPoints::applies(k, dz); });
 }
 
-SampleCost sample_cost(const CgParams& p, double items, double nz, int threads) {
-  const double support = 2.0 * kernel_cutoff(p.kernel, p.width) / p.dz;
-  const double per_thread = items / std::max(threads, 1);
-  // Per sampler: the direct route's span per item, or every node against its support's cells.
-  const double direct = direct_point_node_s * per_thread * (support + 2.0);
-  const double binned = binned_node_cell_s * nz * support;
+SampleCost sample_cost(const CgParams& p, double items, double nz, double dz, int threads) {
+  const double support = 2.0 * kernel_cutoff(p.kernel, p.width) / dz;
+  const double samplers = std::max(threads, 1);
+  // All samplers together: the direct route's span per item, or each sampler's every node against
+  // its support's cells (every sampler evaluates its own bins on the whole grid).
+  const double direct = direct_point_node_s * items * (support + 2.0);
+  const double binned = binned_node_cell_s * nz * support * samplers;
   SampleCost c;
-  c.binned = binnable(p) && binned < direct;
-  c.seconds = item_s * per_thread + (c.binned ? binned : direct);
-  c.terms = (c.binned ? binned : direct) / direct_point_node_s;
+  c.binned = binnable(p.kernel, p.width, dz) && binned < direct;
+  const double route = c.binned ? binned : direct;
+  c.seconds = (item_s * items + route) / samplers;
+  c.terms = route / direct_point_node_s;
   return c;
 }
 

@@ -324,7 +324,12 @@ void check_pde_work(const Case& c, const Checker& check) {
   check_pde_solve(c, check, run, "dem.t_end", "sift run's PDE");
 }
 
-void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where, bool foreign) {
+// Whose frames the case's coarse-graining samples: the run's own (sift check, sift run), frames
+// a sift run stored (sift cg RUN.h5), or another code's (sift cg --from).
+enum class Frames { run, stored, foreign };
+
+void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where, Frames frames) {
+  const bool foreign = frames == Frames::foreign;
   const Checker check{c, where};
   auto& d = c.dem;
   const double eps = 1e-9;
@@ -437,19 +442,25 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where, b
                fmt::format("shorter than cg.sample_interval = {}: no sample would fall in it",
                            c.units.to_user(cg.sample_interval, Dim::time)),
                "t1 - t0 >= cg.sample_interval");
-  {
+  if (frames == Frames::run) {
     // The coarse-graining's time: with cg.dz = 0.001 and a sample every step it was 22 s a sample
-    // for thousands of samples, and check said nothing.
+    // for thousands of samples, and check said nothing. (sift cg samples stored frames, as many
+    // as the run stored: its progress line shows them.)
     const CgWork w = estimated_cg_work(c);
-    // Named: the key that moved the cost further from the defaults' (dz 0.1, a sample every
-    // 0.01; the binned cost grows as 1/dz^2).
-    const cg::CgParams defaults;
-    const double dz_factor = std::pow(defaults.dz / cg.dz, 2);
-    const double interval_factor = defaults.sample_interval / cg.sample_interval;
-    const bool name_dz = c.is_given("cg.dz") &&
-                         (!c.is_given("cg.sample_interval") || dz_factor > interval_factor);
-    if (!(w.terms <= c.limits.max_cg_kernel_terms))
-      check.fail(name_dz ? "cg.dz" : "cg.sample_interval",
+    if (!(w.terms <= c.limits.max_cg_kernel_terms)) {
+      // Named: of the keys --set (else the case) gives, the one whose value, back at its
+      // default, would cut the work most.
+      auto factor_of = [&](auto back_to_default) {
+        Case d = c;
+        back_to_default(d.cg);
+        return w.terms / estimated_cg_work(d).terms;
+      };
+      const cg::CgParams defaults;
+      const double dz_factor = factor_of([&](cg::CgParams& p) { p.dz = defaults.dz; });
+      const double interval_factor =
+          factor_of([&](cg::CgParams& p) { p.sample_interval = defaults.sample_interval; });
+      check.fail(likeliest_key(c, check, {{"cg.dz", dz_factor},
+                                          {"cg.sample_interval", interval_factor}}),
                  fmt::format("about {:.3g} samples x {:.3g} kernel terms ({:.3g} profile nodes, "
                              "{:.3g} particles and contacts) = {:.3g}, more than "
                              "limits.max_cg_kernel_terms = {:.3g} (about {:.2g} h)",
@@ -457,6 +468,7 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where, b
                              c.limits.max_cg_kernel_terms, w.seconds / 3600),
                  "a coarser cg.dz or a longer cg.sample_interval, or raise "
                  "limits.max_cg_kernel_terms");
+    }
   }
 
   auto& o = c.output;
@@ -533,22 +545,6 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where, b
                                             : "pde.diffusivity_file",
                  "profile does not cover [0, pde.depth]", "z from 0 to depth");
   }
-  // Central fluxes have no dissipation of their own: without diffusion (cell Peclet number
-  // infinite) they oscillate without bound and the solution leaves [0, 1], then turns NaN; and
-  // central4 means nothing without it. sift pde solves with the case's D (sift run with its fitted
-  // D, and falls back to MUSCL where none was fitted), so the case's D must allow the solve: a
-  // diffusivity file of zeros no more than pde.diffusivity = 0 (it passed, and the solve failed
-  // with exit 3 naming no key).
-  if ((p.scheme == continuum::Scheme::central || p.scheme == continuum::Scheme::central4) &&
-      !continuum::SegregationRhs(p).has_diffusion()) {
-    const char* scheme = p.scheme == continuum::Scheme::central ? "central" : "central4";
-    check.fail(c.pde_D_file.empty() ? "pde.diffusivity" : "pde.diffusivity_file",
-               fmt::format("{} fluxes need diffusion{}", scheme,
-                           c.pde_D_file.empty() ? "" : ": every D in the file is 0"),
-               fmt::format("D > 0 (pde.diffusivity, or pde.diffusivity_file with some D > 0) "
-                           "with pde.scheme = \"{}\", or another scheme",
-                           scheme));
-  }
   // A profile file's z are heights on [0, pde.depth]; in sift run, where the depth is otherwise
   // the DEM's, the seeded PDE then runs on pde.depth. Without it the file's heights would be read
   // on a depth it was not written for.
@@ -560,11 +556,28 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where, b
         check.fail(key, "a profile file without pde.depth: its z are heights on [0, pde.depth]",
                    "give pde.depth (in sift run the seeded PDE then runs on it, not on the "
                    "DEM's depth)");
+  // Central fluxes have no dissipation of their own: without diffusion (cell Peclet number
+  // infinite) they oscillate without bound and the solution leaves [0, 1], then turns NaN; and
+  // central4 means nothing without it. sift pde solves with the case's D (sift run with its fitted
+  // D, and falls back to MUSCL where none was fitted), so the case's D must allow the solve: a
+  // diffusivity file of zeros no more than pde.diffusivity = 0 (it passed, and the solve failed
+  // with exit 3 naming no key).
+  if ((p.scheme == continuum::Scheme::central || p.scheme == continuum::Scheme::central4) &&
+      !continuum::SegregationRhs(p).has_diffusion()) {
+    const char* scheme = p.scheme == continuum::Scheme::central ? "central" : "central4";
+    check.fail(c.pde_D_file.empty() ? "pde.diffusivity" : "pde.diffusivity_file",
+               fmt::format("{} fluxes need diffusion{}", scheme,
+                           c.pde_D_file.empty() ? ""
+                                                : ": the file's D is 0 at every inner face of the pde.cells grid"),
+               fmt::format("D > 0 (pde.diffusivity, or pde.diffusivity_file with some D > 0) "
+                           "with pde.scheme = \"{}\", or another scheme",
+                           scheme));
+  }
   check_pde_work(c, check);
 }
 
 Case read(const toml::table& root, const std::string& name, const std::vector<std::string>& overrides,
-          bool foreign = false) {
+          Frames frames = Frames::run) {
   Case c;
   c.path = name;
   c.time_step_rule = "tc/50";
@@ -605,7 +618,7 @@ Case read(const toml::table& root, const std::string& name, const std::vector<st
   };
   apply(true);
   apply(false);
-  resolve_and_check(c, where, foreign);
+  resolve_and_check(c, where, frames);
   return c;
 }
 
@@ -626,9 +639,14 @@ Case read_case_text(const std::string& text, const std::string& name,
   return read(parse_toml(text, name), name, overrides);
 }
 
+Case read_stored_case_text(const std::string& text, const std::string& name,
+                           const std::vector<std::string>& overrides) {
+  return read(parse_toml(text, name), name, overrides, Frames::stored);
+}
+
 Case read_foreign_case_text(const std::string& text, const std::string& name,
                             const std::vector<std::string>& overrides) {
-  return read(parse_toml(text, name), name, overrides, true);
+  return read(parse_toml(text, name), name, overrides, Frames::foreign);
 }
 
 std::string read_text_file(const std::string& path, const std::string& what) {

@@ -75,7 +75,12 @@ CgWork estimated_cg_work(const Case& c) {
   w.samples = std::floor(c.dem.t_end / c.cg.sample_interval + 1e-6) + 1;
   w.nodes = estimated_profile_nodes(c);
   w.items = counted_particles(c.dem) * (1 + contacts_per_particle);
-  const cg::SampleCost one = cg::sample_cost(c.cg, w.items, w.nodes, std::max(c.cg.threads, 1));
+  // The sampler's threads: cg.threads (0: all there are), at most the cores; counted as two
+  // at most, the cores of the host the costs were measured on (so the estimate stays a function
+  // of the case).
+  constexpr int measured_cores = 2;
+  const int threads = c.cg.threads > 0 ? std::min(c.cg.threads, measured_cores) : measured_cores;
+  const cg::SampleCost one = cg::sample_cost(c.cg, w.items, w.nodes, c.cg.dz, threads);
   w.binned = one.binned;
   w.terms = w.samples * one.terms;
   w.seconds = w.samples * one.seconds;

@@ -67,10 +67,20 @@ continuum::Profile parse_profile_text(std::string_view text, const std::string& 
       throw ConfigError(file, n, "", fmt::format("{}", v), "profile value out of range",
                         fmt::format("[{}, {}]", spec.lo, spec.hi));
     const double z = units.to_scaled(zv[0], Dim::length);
+    const double scaled = units.to_scaled(v, spec.value_dim);
+    // Finite in the file's SI units, and out of range in the case's scaled ones (a d_s of 1e-12 m
+    // with D = 1e300 m^2/s): the solve then failed, exit 3, naming no key.
+    if (!std::isfinite(z) || !std::isfinite(scaled))
+      throw ConfigError(file, n, "", "",
+                        fmt::format("{}: {} {:g} overflows in the case's scaled units (d_s, "
+                                    "sqrt(d_s/g), small-particle mass)",
+                                    key, std::isfinite(z) ? "value" : "z",
+                                    std::isfinite(z) ? v : zv[0]),
+                        "a value whose scaled size is finite");
     if (!prof.z.empty() && !(z > prof.z.back()))
       throw ConfigError(file, n, "", fmt::format("{}", zv[0]), "z not strictly ascending", "");
     prof.z.push_back(z);
-    prof.value.push_back(units.to_scaled(v, spec.value_dim));
+    prof.value.push_back(scaled);
   }
   if (prof.z.size() < 2)
     throw ConfigError(file, 0, "", "", fmt::format("{}: a profile needs at least two points", key),

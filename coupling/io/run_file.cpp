@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "sift/coupling/case/case_reader.hpp"
+#include "sift/coupling/case/case_schema.hpp"
 #include "sift/error.hpp"
 #include "sift/version.hpp"
 
@@ -79,8 +80,10 @@ RunFileCase run_file_case(const std::string& path, const Case& c) {
   if (!root.has_attr("case_toml")) return RunFileCase::other;
   try {
     const std::string text = root.attr_string("case_toml");
-    const Case stored = read_case_text(upgraded_case_text(text), path,
-                                       {"dem.threads=" + std::to_string(c.dem.threads)});
+    std::vector<std::string> as_now = {"dem.threads=" + std::to_string(c.dem.threads)};
+    for (const KeySpec& spec : case_schema())
+      if (spec.key.starts_with("limits.")) as_now.push_back(spec.key + "=" + spec.get(c));
+    const Case stored = read_case_text(upgraded_case_text(text), path, as_now);
     const std::string stored_case = comparable_case_text(format_case(stored));
     const std::string now = format_case(c);
     if (stored_case == comparable_case_text(now)) return RunFileCase::same;
@@ -94,10 +97,6 @@ RunFileCase run_file_case(const std::string& path, const Case& c) {
   } catch (const ConfigError&) {
     return RunFileCase::other;
   }
-}
-
-bool made_from_case(const std::string& path, const Case& c) {
-  return run_file_case(path, c) == RunFileCase::same;
 }
 
 }  // namespace sift::coupling

@@ -101,7 +101,8 @@ CgResult coarse_grain_stored(const std::string& run_file, const std::vector<std:
   const h5::Group src = in.root();
   if (!src.has_attr("case_toml"))
     throw IoError(run_file, "/", "not a sift run file (no case_toml attribute)");
-  const Case c = read_case_text(upgraded_case_text(src.attr_string("case_toml")), run_file, sets);
+  const Case c =
+      read_stored_case_text(upgraded_case_text(src.attr_string("case_toml")), run_file, sets);
   const auto names = frame_names(src);
   if (names.empty())
     throw IoError(run_file, "/dem/frames", "no stored frames (run with output.frames_interval > 0)");

@@ -404,7 +404,7 @@ TEST_CASE("cg moments: binned and direct point terms agree", "[cg]") {
     for (int threads : {1, 2}) {
       CgParams p = params_for(KernelKind::lucy, split, 0.1);
       p.threads = threads;
-      REQUIRE(binnable(p));
+      REQUIRE(binnable(p.kernel, p.width, p.dz));
       const ProfileGrid g = make_grid(p, f);
       MomentWorkspace binned_work, direct_work;
       binned_work.route = MomentWorkspace::Route::binned;

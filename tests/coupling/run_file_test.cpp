@@ -88,6 +88,14 @@ TEST_CASE("a run file's case: same, another, or an analysis without [pde]'s keys
   CHECK(sift::coupling::run_file_case(path, with_q) == RunFileCase::analysis_without_pde_keys);
   CHECK(sift::coupling::run_file_case(path, read_case_text("[dem]\nangle = 23.0\n[pde]\nq = 0.3\n",
                                                            "study.toml")) == RunFileCase::other);
+  // Limits are no parameters: an old text whose [limits] the present checks would refuse it by
+  // (a bound tightened or added since) is still this case's run.
+  std::string tight = old;
+  const std::size_t lim = tight.find("max_particles = ");
+  REQUIRE(lim != std::string::npos);
+  tight.replace(lim, tight.find('\n', lim) - lim, "max_particles = 10.0");
+  write(tight);
+  CHECK(sift::coupling::run_file_case(path, plain) == RunFileCase::same);
   // Written by this sift, without q: a case that gives q is another case.
   write(sift::coupling::format_case(plain));
   CHECK(sift::coupling::run_file_case(path, plain) == RunFileCase::same);

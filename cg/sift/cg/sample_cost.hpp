@@ -8,10 +8,12 @@
 // dz = 0.1 d_s: 40 cells per node, about 200 nodes against 30 000 particles and contacts), but
 // quadratic in 1/dz: at dz = 0.005 on the paper frame it took 265 ms a sample against 64 ms
 // direct, and at dz = 0.001 about 20 s. Measured with bench/cg_cost on the synthetic paper frame
-// (Zen 3, 2026-12-17, docs/performance.md "Binned or direct"): a binned node costs about 82 ns per
+// (Zen 3, 2026-12-17, docs/performance.md "Binned or point by point"): a binned node costs about 82 ns per
 // cell of its support (every channel, 6 powers), a direct point about 2.6 ns per node of its span,
 // and either route about 60 ns per particle or contact besides. The route is chosen per sample from
-// the frame's counts, so it is the same on every rerun of one run (frames are deterministic).
+// the frame's counts, the grid and the sampler count, so it is the same on every rerun of one run
+// with as many coarse-graining threads (cg.threads, at most the cores there are); the two routes
+// agree to round-off.
 #include "sift/cg/cg_params.hpp"
 
 namespace sift::cg {
@@ -19,14 +21,16 @@ namespace sift::cg {
 struct SampleCost {
   bool binned = false;    // the cheaper route (binned only where the kernel and grid allow it)
   double seconds = 0.0;   // estimated wall time of one sample on the calibration host
-  double terms = 0.0;     // kernel terms: direct point-nodes, or binned node-cells x their weight
+  double terms = 0.0;     // kernel terms of all samplers: point-nodes, or binned node-cells x 82/2.6
 };
 
-// `items`: particles (base included) plus contacts of a frame; `nz`: profile nodes. Each of
-// `threads` samplers takes its share of the items and, binned, evaluates every node.
-SampleCost sample_cost(const CgParams& p, double items, double nz, int threads);
+// `items`: particles (base included) plus contacts of a frame; `nz` profile nodes `dz` apart;
+// `threads`: samplers, each with its share of the items and, binned, every node of the grid (so
+// the wall time assumes a core per sampler).
+SampleCost sample_cost(const CgParams& p, double items, double nz, double dz, int threads);
 
-// Whether binning applies at all: the kernel has polynomial halves and c/dz is whole.
-bool binnable(const CgParams& p);
+// Whether binning applies at all: the kernel has polynomial halves and its cutoff is a whole
+// number of dz.
+bool binnable(KernelKind kernel, double width, double dz);
 
 }  // namespace sift::cg

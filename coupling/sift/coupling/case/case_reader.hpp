@@ -16,6 +16,10 @@ namespace sift::coupling {
 Case read_case(const std::string& path, const std::vector<std::string>& overrides = {});
 Case read_case_text(const std::string& text, const std::string& name,
                     const std::vector<std::string>& overrides = {});
+// The same for the case of a run whose stored frames sift cg samples again: the bound on the
+// run's own coarse-graining work (its samples every cg.sample_interval) does not apply.
+Case read_stored_case_text(const std::string& text, const std::string& name,
+                           const std::vector<std::string>& overrides = {});
 // The same for a case that describes frames another code wrote (sift cg --from): the rules of
 // running sift's own engine (its time step's stability, contact stiffness against the layer's
 // weight) do not apply to them.

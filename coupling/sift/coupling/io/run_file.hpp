@@ -53,14 +53,13 @@ OutputLock claim_output(const std::string& path, bool force, const std::string& 
 std::string utc_timestamp();
 
 // Whether the run file at `path` was made from case `c`: its stored case, read again with c's
-// thread count, resolves to c. The thread count is not part of a run's identity: another count
-// changes the sums' order, which the chaotic dynamics turn into another but statistically
-// equivalent realisation of the same flow. A file whose case cannot be read is not of c.
-bool made_from_case(const std::string& path, const Case& c);
-
-// What made_from_case's "no" means, for the message: another case, or this case's DEM run by a
-// sift from before `sift run` honoured [pde]'s q, D, depth and initial state (DESIGN §6), whose
-// analysis therefore ignored the ones that `c` gives.
+// thread count and [limits], resolves to c. The thread count is not part of a run's identity:
+// another count changes the sums' order, which the chaotic dynamics turn into another but
+// statistically equivalent realisation of the same flow; limits are no parameters (and a bound
+// added since must not make an old run another case). A file whose case cannot be read is not
+// of c. `analysis_without_pde_keys`: this case's DEM, run by a sift from before `sift run`
+// honoured [pde]'s q, D, depth and initial state (DESIGN §6), whose analysis therefore ignored
+// the ones that `c` gives.
 enum class RunFileCase { same, other, analysis_without_pde_keys };
 RunFileCase run_file_case(const std::string& path, const Case& c);
 
