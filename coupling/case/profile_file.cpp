@@ -88,10 +88,23 @@ continuum::Profile parse_profile_text(std::string_view text, const std::string& 
   return prof;
 }
 
-continuum::Profile read_profile_file(const Case& c, const std::string& key, const std::string& rel,
-                                     const SourceRef& src, ProfileSpec spec) {
+std::string case_relative_path(const Case& c, const std::string& rel) {
   fs::path p(rel);
   if (p.is_relative() && !c.path.empty()) p = fs::path(c.path).parent_path() / p;
+  return p.string();
+}
+
+std::vector<std::string> case_input_files(const Case& c) {
+  std::vector<std::string> files;
+  if (!c.path.empty()) files.push_back(c.path);
+  for (const std::string* rel : {&c.pde_q_file, &c.pde_D_file, &c.pde_initial_file})
+    if (!rel->empty()) files.push_back(case_relative_path(c, *rel));
+  return files;
+}
+
+continuum::Profile read_profile_file(const Case& c, const std::string& key, const std::string& rel,
+                                     const SourceRef& src, ProfileSpec spec) {
+  const fs::path p = case_relative_path(c, rel);
   const std::string quoted = "\"" + rel + "\"";
   std::error_code ec;
   const auto st = fs::status(p, ec);

@@ -104,6 +104,11 @@ void check_output_file(const std::string& path, const std::string& what) {
   if (fs::is_directory(path, ec))
     throw IoError(path, "", fmt::format("{} names a directory; give a file path (e.g. {}/run.h5)",
                                         what, fs::path(path).lexically_normal().string()));
+  if (const auto st = fs::status(path, ec); fs::exists(st) && !fs::is_regular_file(st))
+    throw IoError(path, "", fmt::format("{} names a device, pipe or socket, not a regular file; "
+                                        "give a file path (the output is written beside it and "
+                                        "renamed over it)",
+                                        what));
   fs::path parent = fs::path(path).parent_path();
   if (parent.empty()) parent = ".";
   if (!fs::exists(parent, ec))
@@ -121,6 +126,17 @@ void check_output_file(const std::string& path, const std::string& what) {
     throw IoError(path, "", fmt::format("{}: the file name is {} bytes, longer than the {} this "
                                         "file system allows; give a shorter -o",
                                         what, name, name_max));
+}
+
+void check_output_not_input(const std::string& output, const std::vector<std::string>& inputs) {
+  for (const std::string& written : {output, output + ".partial", output + ".lock"})
+    for (const std::string& in : inputs) {
+      std::error_code ec;
+      if (!in.empty() && fs::equivalent(written, in, ec))
+        throw IoError(output, "",
+                      fmt::format("-o would write over an input ({}{}): give another -o",
+                                  in, written == output ? "" : fmt::format(", as {}", written)));
+    }
 }
 
 void check_output_dir(const std::string& path, const std::string& what) {

@@ -8,6 +8,7 @@
 
 #include "sift/coupling/case/case_reader.hpp"
 #include "sift/coupling/interop/frame_source.hpp"
+#include "sift/coupling/io/output_lock.hpp"
 #include "sift/coupling/io/cg_output.hpp"
 #include "sift/coupling/io/frames_writer.hpp"
 #include "sift/coupling/io/run_file.hpp"
@@ -92,6 +93,7 @@ CgResult coarse_grain_stored(const std::string& run_file, const std::vector<std:
     if (s.rfind("cg.", 0) != 0)
       throw ConfigError("--set", 0, s.substr(0, s.find('=')), "",
                         "sift cg changes only the coarse-graining", "cg.* keys");
+  check_output_not_input(o.output, {run_file});
   OutputLock lock = claim_output(o.output, o.force);  // before the work, not after it
   if (run_file.ends_with(".partial"))
     throw ConfigError(run_file, 0, "", "", "a run file still being written, or left by an "
@@ -143,6 +145,14 @@ CgResult coarse_grain_stored(const std::string& run_file, const std::vector<std:
 
 CgResult coarse_grain_foreign(const ForeignRun& run, const OutputOptions& o) {
   using namespace interop;
+  {
+    std::vector<std::string> inputs = run.inputs;
+    inputs.insert(inputs.end(), run.contacts.begin(), run.contacts.end());
+    inputs.push_back(run.config);
+    for (const std::string& name : run.inputs)  // MercuryDPM: NAME.data and NAME.fstat
+      for (const char* ext : {".data", ".fstat"}) inputs.push_back(name + ext);
+    check_output_not_input(o.output, inputs);
+  }
   OutputLock lock = claim_output(o.output, o.force);  // before the work, not after it
   const Format format = parse_format(run.format);
   const InteropSetup setup = read_interop_setup(run.config, run.sets);

@@ -19,6 +19,7 @@
 #include "sift/coupling/io/cg_output.hpp"
 #include "sift/coupling/io/checkpoint.hpp"
 #include "sift/coupling/io/frames_writer.hpp"
+#include "sift/coupling/case/profile_file.hpp"
 #include "sift/coupling/io/output_lock.hpp"
 #include "sift/coupling/io/run_file.hpp"
 #include "sift/coupling/lammps/lammps_dem.hpp"
@@ -314,6 +315,9 @@ CaseResult run_case(const Case& c, const RunCaseOptions& o) {
   const std::string ckpt = checkpoint_path(o.output);
   // Every output path is checked before the DEM starts, not found wrong after it.
   check_output_file(o.output, "-o");
+  check_output_not_input(o.output, case_input_files(c));
+  for (const std::string& beside : {ckpt, ckpt + ".tmp", beside_run_file(o.output, ".xdmf")})
+    check_output_not_input(beside, case_input_files(c));
   check_output_file(o.output + ".partial", "the partial file beside -o");
   check_output_file(o.output + ".lock", "the lock file beside -o");
   check_output_file(ckpt + ".tmp", "the checkpoint's temporary file");

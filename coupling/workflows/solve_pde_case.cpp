@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "sift/coupling/case/profile_file.hpp"
+#include "sift/coupling/io/output_lock.hpp"
 #include "sift/coupling/io/pde_output.hpp"
 #include "sift/coupling/io/run_file.hpp"
 #include "sift/error.hpp"
@@ -13,6 +15,7 @@
 namespace sift::coupling {
 
 PdeResult solve_pde_case(const Case& c, const OutputOptions& o) {
+  check_output_not_input(o.output, case_input_files(c));
   RunFile out(o.output, o.force);
   out.write_header(c);
 

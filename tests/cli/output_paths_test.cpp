@@ -4,6 +4,7 @@
 // refused resume. (Concurrent runs, interrupted runs and a full disk: output_integrity_slow_test.)
 #include <catch2/catch.hpp>
 
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -244,4 +245,50 @@ TEST_CASE("a refused resume names each changed key with both values", "[output][
   CHECK(has(d, "(the checkpoint's case: 10"));
   CHECK(has(d, "cg.kernel = \"gauss\""));
   CHECK_FALSE(has(d, "dem.angle"));
+}
+
+// --force replaces an earlier output, never an input or a non-file: `sift cg RUN -o RUN --force`
+// kept only /cg and /fit of the run (its frames gone), `sift pde CASE -o CASE --force` made the
+// case an HDF5 file, and -o /dev/null --force renamed a file over the device node.
+TEST_CASE("an output never replaces an input or a device, even with --force", "[cli][output]") {
+  const fs::path dir = scratch_dir("out_is_input");
+  SECTION("sift pde CASE -o CASE --force, and -o a profile file it reads") {
+    const fs::path c = dir / "p.toml", prof = dir / "phi.dat";
+    std::ofstream(prof) << "0 0.5\n1 0.5\n";
+    std::ofstream(c) << "[pde]\nq = 1.0\ndepth = 1.0\nt_end = 0.1\n"
+                        "initial = { kind = \"profile\", file = \"phi.dat\" }\n";
+    for (const fs::path& target : {c, prof}) {
+      const auto r = run_sift_within(60, "pde " + c.string() + " -o " + target.string() + " --force -q");
+      INFO(r.output);
+      CHECK(r.status == 2);
+      CHECK(has(r.output, "-o would write over an input"));
+    }
+    std::ifstream in(c);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    CHECK(text.starts_with("[pde]"));
+  }
+  SECTION("sift cg RUN -o RUN --force") {
+    const fs::path in = dir / "in.h5";
+    {
+      sift::h5::File f(in.string(), sift::h5::File::Mode::create_truncate);
+      f.root().set_attr("case_toml", "[dem]\n");
+    }
+    const auto r = run_sift_within(60, "cg " + in.string() + " -o " + in.string() + " --force -q");
+    INFO(r.output);
+    CHECK(r.status == 2);
+    CHECK(has(r.output, "-o would write over an input"));
+    sift::h5::File f(in.string(), sift::h5::File::Mode::read_only);
+    CHECK(f.root().has_attr("case_toml"));
+  }
+  SECTION("-o a named pipe --force (as /dev/null would be)") {
+    const fs::path fifo = dir / "pipe";
+    fs::remove(fifo);
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    const auto r = run_sift_within(60, "pde " + case_path("pde-homogeneous.toml") + " -o " +
+                                      fifo.string() + " --force -q");
+    INFO(r.output);
+    CHECK(r.status == 2);
+    CHECK(has(r.output, "not a regular file"));
+    CHECK(fs::is_fifo(fifo));
+  }
 }

@@ -6,6 +6,7 @@
 // accepted. Every problem is a ConfigError naming FILE:LINE and the offending token.
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "sift/continuum/pde_params.hpp"
 #include "sift/coupling/case/case.hpp"
@@ -25,6 +26,12 @@ inline constexpr std::size_t max_profile_file_bytes = std::size_t{16} << 20;
 continuum::Profile parse_profile_text(std::string_view text, const std::string& file,
                                       const std::string& key, const Units& units,
                                       const ProfileSpec& spec);
+
+// A file the case names, `rel` relative to the case file's folder.
+std::string case_relative_path(const Case& c, const std::string& rel);
+
+// The files a case reads: the case file itself (where it has one) and its profile files.
+std::vector<std::string> case_input_files(const Case& c);
 
 // The file `rel` given by case key `key` at `src` (relative to the case file's folder).
 continuum::Profile read_profile_file(const Case& c, const std::string& key, const std::string& rel,

@@ -5,6 +5,7 @@
 // override a live lock. The lock vanishes with the process that held it, so a run that was
 // killed leaves nothing that blocks the next one (its stale OUT.lock is simply locked anew).
 #include <string>
+#include <vector>
 
 namespace sift::coupling {
 
@@ -34,7 +35,13 @@ class OutputLock {
 // Checks, before any work starts, that `path` can be written as an output file: not a
 // directory, in a folder that exists and is writable. `what` names the option ("-o").
 // Throws IoError naming the path and the problem.
+// An existing path that is not a regular file (a device, a pipe) is refused too: the output is
+// written beside it and renamed over it, which --force must not do to /dev/null.
 void check_output_file(const std::string& path, const std::string& what);
+// Refuses a run file `output` when it, or a file written beside it (.partial, .lock), is one of
+// `inputs` (the same file, by device and inode): --force would replace an input with the output
+// (sift cg RUN.h5 -o RUN.h5 --force lost the run's frames; sift pde CASE -o CASE, the case).
+void check_output_not_input(const std::string& output, const std::vector<std::string>& inputs);
 // The same for an output folder (created if missing): not an existing non-directory, and the
 // nearest existing ancestor a writable directory.
 void check_output_dir(const std::string& path, const std::string& what);
