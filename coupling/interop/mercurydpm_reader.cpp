@@ -134,6 +134,17 @@ class MercuryDpmSource final : public FrameSource {
       c.has_point = true;
       c.point = {v[3], v[4], v[5]};
       const Eigen::Vector3d n(v[10], v[11], v[12]), t(v[13], v[14], v[15]);
+      // The force is fn n + ft t with unit directions: a normal of length 100 scaled the
+      // contact stress 100-fold without a word. (The file's few printed digits: 1e-3.)
+      constexpr double unit_tolerance = 1e-3;
+      if (!(std::abs(n.norm() - 1.0) <= unit_tolerance))
+        fstat_.fail(fmt::format("normal ({}, {}, {}) of length {:.6g}", n.x(), n.y(), n.z(),
+                                n.norm()),
+                    "a unit normal nx ny nz");
+      if (v[9] != 0.0 && !(std::abs(t.norm() - 1.0) <= unit_tolerance))
+        fstat_.fail(fmt::format("tangent ({}, {}, {}) of length {:.6g} with ft = {}", t.x(), t.y(),
+                                t.z(), t.norm(), v[9]),
+                    "a unit tangent tx ty tz where ft is not 0");
       c.force = v[8] * n + v[9] * t;
       c.line = fstat_.line();
       f.contacts.push_back(c);

@@ -46,6 +46,9 @@ cg::Frame to_frame(const RawFrame& raw, const InteropConfig& io, const Eigen::Ve
   f.gravity = gravity_dir;  // |g| = 1 in scaled units
 
   const std::size_t n = raw.particles.size();
+  if (n == 0)
+    bad(raw.particle_file, raw.particle_header_line, "a frame without particles",
+        "at least one particle in every frame");
   f.position.resize(n);
   f.velocity.resize(n);
   f.radius.resize(n);
@@ -97,6 +100,9 @@ cg::Frame to_frame(const RawFrame& raw, const InteropConfig& io, const Eigen::Ve
   seen.reserve(raw.contacts.size());
   f.contacts.reserve(raw.contacts.size());
   for (const RawContact& c : raw.contacts) {
+    if (c.id_i == c.id_j)  // its separation, 0, "matches": the stress would be NaN
+      bad(raw.contact_file, c.line, fmt::format("contact of particle {} with itself", c.id_i),
+          "two different particles, or a particle and the wall");
     const auto ii = index.find(c.id_i);
     if (ii == index.end())
       bad(raw.contact_file, c.line,

@@ -58,8 +58,14 @@ void check_windows_sampled(cg::CgAccumulator& acc, const Case& c, const std::str
 // A stored frame as `sift run` writes it: finite particles, contacts naming particles of the
 // frame, times increasing. Anything else is refused, naming the frame and the particle.
 void check_stored_frame(const cg::Frame& f, const std::string& run_file, const std::string& name,
-                        double previous_t) {
+                        double previous_t, std::size_t first_size) {
   const std::string where = "/dem/frames/" + name;
+  // sift's chute keeps its particles: index k is one particle in every frame.
+  if (f.size() == 0 || (first_size > 0 && f.size() != first_size))
+    throw IoError(run_file, where,
+                  fmt::format("{} particles, {}", f.size(),
+                              first_size > 0 ? fmt::format("the first frame has {}", first_size)
+                                             : std::string("a frame without particles")));
   if (!std::isfinite(f.t) || !(f.t > previous_t))
     throw IoError(run_file, where,
                   fmt::format("time {} is not after the previous frame's {}", f.t, previous_t));
@@ -114,6 +120,7 @@ CgResult coarse_grain_stored(const std::string& run_file, const std::vector<std:
   progress.begin("cg", 0, static_cast<double>(names.size()), " frames");
   long used = 0;
   double previous_t = -std::numeric_limits<double>::infinity();
+  std::size_t first_size = 0;
   for (std::size_t k = 0; k < names.size(); ++k) {
     // Frames are named 000000, 000001, ... (frames_writer); another group is not skipped.
     if (names[k].size() != 6 ||
@@ -124,7 +131,8 @@ CgResult coarse_grain_stored(const std::string& run_file, const std::vector<std:
       throw IoError(run_file, "/dem/frames/" + names[k] + "/contacts",
                     "frame has no contacts (run with output.contacts = true)");
     const cg::Frame f = read_frame(src, names[k], c.units.length(), c.units.time(), c.units.mass());
-    check_stored_frame(f, run_file, names[k], previous_t);
+    check_stored_frame(f, run_file, names[k], previous_t, first_size);
+    if (k == 0) first_size = f.size();
     previous_t = f.t;
     if (acc.wants(f.t)) {
       acc.add(f);
@@ -176,9 +184,24 @@ CgResult coarse_grain_foreign(const ForeignRun& run, const OutputOptions& o) {
   progress.begin("cg", 0, last_window_end(c.cg));
   long frames = 0, used = 0;
   RawFrame raw;
+  std::vector<long> first_ids, ids;
   while (source->next(raw)) {
     // Converted (and so checked) even when not sampled: a bad frame is reported wherever it is.
     const cg::Frame f = to_frame(raw, setup.io, g_dir);
+    // A periodic chute keeps its particles: index k (id order) is one particle in every frame.
+    // A frame with others is a truncated or mixed-up dump (one empty frame moved rho by 0.46).
+    ids.clear();
+    for (const RawParticle& p : raw.particles) ids.push_back(p.id);
+    std::sort(ids.begin(), ids.end());
+    if (frames == 0) {
+      first_ids = ids;
+    } else if (ids != first_ids) {
+      throw ConfigError(raw.particle_file, static_cast<int>(raw.particle_header_line), "", "",
+                        fmt::format("frame at t = {} holds {} particles, not the {} of the first "
+                                    "frame (ids added, dropped or replaced)",
+                                    raw.t, ids.size(), first_ids.size()),
+                        "the same particle ids in every frame");
+    }
     ++frames;
     if (acc.wants(f.t)) {
       acc.add(f);
