@@ -270,6 +270,16 @@ void check_pde_solve(const Case& c, const Checker& check, const continuum::PdePa
                                         {time_key, p.t_end}}),
                fmt::format("{}: |q| t_end / depth = {:.3g} transits of the layer", which, transits),
                fmt::format("at most {:.0e} (the steady state comes after about one)", max_time_scales));
+  // And at least 1e-12 of the layer's fastest time: a solve that short changes phi by less
+  // than round-off, and SUNDIALS refused t_end = 1e-200 (ILL_INPUT, exit 3 naming no key).
+  constexpr double min_time_scales = 1e-12;
+  if (std::max(transits, diffusions) > 0.0 && !(std::max(transits, diffusions) >= min_time_scales))
+    check.fail(time_key,
+               fmt::format("{}: {:.3g} transits and {:.3g} diffusion times of the layer: phi would "
+                           "not change by more than round-off",
+                           which, transits, diffusions),
+               fmt::format("at least {:.0e} of the layer's fastest time (depth/|q|, depth^2/D)",
+                           min_time_scales));
   if (!(diffusions <= max_time_scales))
     check.fail(likeliest_key(c, check, {{D_key, rhs.max_D()}, {"pde.depth", 1.0 / (p.h * p.h)},
                                         {time_key, p.t_end}}),

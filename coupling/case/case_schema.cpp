@@ -514,8 +514,12 @@ std::vector<KeySpec> build_schema() {
                      "cell Peclet number above which auto picks arkode over cvode"));
   k.push_back(number("pde.rtol", Dim::none, [](Case& c) -> double& { return c.pde.rtol; },
                      open(0, 1), "relative tolerance of the time integrator"));
+  // phi is a fraction in [0, 1]: an absolute error much below round-off of 1 cannot be met
+  // (atol = 1e-16 failed with CV_TOO_MUCH_ACC on two of three cases, exit 3 after sift run's
+  // whole DEM; 1e-14 passed with every rtol from 1e-8 to 1e-15).
   k.push_back(number("pde.atol", Dim::none, [](Case& c) -> double& { return c.pde.atol; },
-                     positive(), "absolute tolerance of the time integrator"));
+                     Bound{1e-14, inf, false, false},
+                     "absolute tolerance of the time integrator (of phi, a fraction)"));
   k.push_back(choice<InitialKind>(
       "pde.initial.kind", [](Case& c) -> InitialKind& { return c.pde.initial.kind; },
       {{"uniform", InitialKind::uniform},
