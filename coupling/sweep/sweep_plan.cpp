@@ -114,6 +114,11 @@ Plan read_plan(const std::string& sweep_file, int threads_override) {
         throw ConfigError(sweep_file, line_of(node), key, toml_text(node), "expected a table",
                           fmt::format("[{}] with dotted case keys", key));
       for (const auto& [dotted, value] : flatten(*node.as_table())) {
+        // An empty part ("" = [1, 2]) is no case key; --set would blame its own syntax.
+        if (dotted.empty() || dotted.front() == '.' || dotted.back() == '.' ||
+            dotted.find("..") != std::string::npos)
+          throw ConfigError(sweep_file, line_of(*value), key + "." + dotted, "",
+                            "an empty key", "dotted case keys, e.g. dem.seed");
         // Each key once over [set] and [axes]: otherwise one value silently wins.
         if (const auto it = first.find(dotted); it != first.end()) {
           std::pair<std::string, int> a = it->second, b{key, line_of(*value)};
@@ -140,6 +145,14 @@ Plan read_plan(const std::string& sweep_file, int threads_override) {
           a.values.push_back(toml_text(v));
           const auto num = v.value<double>();
           a.numbers.push_back(num ? *num : std::numeric_limits<double>::quiet_NaN());
+          // A value twice ([1, 1], [1.5, 1.50]) makes two identical runs: twice the work, and
+          // two "seeds" that are one in the summary's error bars.
+          const std::size_t k = a.values.size() - 1;
+          for (std::size_t m = 0; m < k; ++m)
+            if (num ? a.numbers[m] == *num : a.values[m] == a.values[k])
+              throw ConfigError(sweep_file, line_of(v), "axes." + dotted, a.values[k],
+                                fmt::format("value {} of the axis repeats value {}", k + 1, m + 1),
+                                "each value once");
         }
         p.axes.push_back(std::move(a));
       }
