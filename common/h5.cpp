@@ -141,6 +141,19 @@ std::vector<T> read_dataset(const Group& g, const std::string& name, Dims* dims,
   std::vector<hsize_t> h(static_cast<std::size_t>(std::max(rank, 0)));
   if (rank > 0) H5Sget_simple_extent_dims(space.id(), h.data(), nullptr);
   Dims d(h.begin(), h.end());
+  // HDF5 converts on read: floats into an integer dataset's reader are truncated without a word
+  // (contact index 320.5 read as 320). Integers are exact as doubles.
+  {
+    Handle type(H5Dget_type(dset.id()), close_type);
+    const H5T_class_t cls = type.valid() ? H5Tget_class(type.id()) : H5T_NO_CLASS;
+    const bool ok = std::is_integral_v<T> ? cls == H5T_INTEGER
+                                          : cls == H5T_FLOAT || cls == H5T_INTEGER;
+    if (!ok)
+      throw IoError(g.file_path(), object,
+                    std::is_integral_v<T> ? "not an integer dataset (indices, species and counts "
+                                            "are stored as integers)"
+                                          : "not a numeric dataset");
+  }
   std::vector<T> out(element_count(d));
   if (!out.empty() &&
       H5Dread(dset.id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)

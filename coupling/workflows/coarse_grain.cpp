@@ -60,6 +60,9 @@ void check_windows_sampled(cg::CgAccumulator& acc, const Case& c, const std::str
 void check_stored_frame(const cg::Frame& f, const std::string& run_file, const std::string& name,
                         double previous_t, std::size_t first_size) {
   const std::string where = "/dem/frames/" + name;
+  if (!(f.length_x > 0.0) || !(f.length_y > 0.0) || !std::isfinite(f.area) || !(f.area > 0.0))
+    throw IoError(run_file, where,
+                  fmt::format("box {} x {}: not a periodic box", f.length_x, f.length_y));
   // sift's chute keeps its particles: index k is one particle in every frame.
   if (f.size() == 0 || (first_size > 0 && f.size() != first_size))
     throw IoError(run_file, where,

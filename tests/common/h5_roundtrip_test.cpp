@@ -92,5 +92,17 @@ TEST_CASE("h5 errors name the file and the object", "[h5]") {
   }
   CHECK_THROWS_AS(root.write("x", std::vector<double>(5), Dims{2, 3}), sift::IoError);
   CHECK_THROWS_AS(File("/nonexistent-dir/x.h5", File::Mode::create_truncate), sift::IoError);
+  // Indices stored as floats (an edited run file): HDF5 would truncate 320.5 to 320 on read.
+  root.write("i", std::vector<double>{320.5, 1.0});
+  try {
+    root.read_int64("i");
+    FAIL("an integer read of a float dataset must throw");
+  } catch (const sift::IoError& e) {
+    CHECK(e.object() == "/i");
+    CHECK(std::string(e.what()).find("not an integer dataset") != std::string::npos);
+  }
+  const std::vector<std::int64_t> counts{3, 4};
+  root.write("n", std::span<const std::int64_t>(counts), Dims{2});
+  CHECK(root.read_double("n") == std::vector<double>{3.0, 4.0});  // exact: allowed
   std::filesystem::remove(path);
 }
