@@ -75,6 +75,7 @@ void check_stored_frame(const cg::Frame& f, const std::string& run_file, const s
   for (std::size_t k = 0; k < f.size(); ++k)
     if (!f.position[k].allFinite() || !f.velocity[k].allFinite() || !std::isfinite(f.radius[k]) ||
         !std::isfinite(f.mass[k]) || !(f.radius[k] > 0.0) || !(f.mass[k] >= 0.0) ||
+        (f.species[k] != base && !(f.mass[k] > 0.0)) ||  // a massless flowing particle: rho = 0
         f.species[k] < small || f.species[k] > base)
       throw IoError(run_file, where,
                     fmt::format("particle {}: position ({}, {}, {}), velocity ({}, {}, {}), "
