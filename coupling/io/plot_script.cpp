@@ -1,11 +1,16 @@
 #include "sift/coupling/io/plot_script.hpp"
 
 #include <fmt/core.h>
+#include <unistd.h>
 
-#include <cstdlib>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <set>
 
 namespace sift::coupling {
+
+namespace fs = std::filesystem;
 
 namespace {
 // Single-quoted for /bin/sh: a quote inside becomes '\''.
@@ -14,24 +19,88 @@ std::string shell_quote(const std::string& s) {
   for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
   return q + "'";
 }
+
+// The files the previous plot run moved into a folder, one name per line.
+constexpr const char* manifest_name = ".sift-plots";
+
+std::set<std::string> read_manifest(const fs::path& dir) {
+  std::set<std::string> names;
+  std::ifstream in(dir / manifest_name);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty() && line.find('/') == std::string::npos) names.insert(line);
+  return names;
+}
 }  // namespace
 
-bool run_plot_script(const std::string& script, const std::vector<std::string>& args, bool quiet) {
+bool run_plot_script(const std::string& script, const std::vector<std::string>& args,
+                     const std::string& out_dir, bool quiet) {
   const std::string path = std::string(SIFT_SCRIPTS_DIR) + "/" + script;
   const std::string python = "/usr/bin/python3";
-  if (!std::filesystem::exists(python) || !std::filesystem::exists(path)) {
+  if (!fs::exists(python) || !fs::exists(path)) {
     if (!quiet) fmt::print(stderr, "plots skipped: needs {} and {}\n", python, path);
     return false;
   }
+  // The script writes into a staging folder beside the plots, whose files replace the plots only
+  // once it has succeeded: a full disk left truncated PNGs that looked like a complete report.
+  const fs::path dir(out_dir);
+  const fs::path staging = dir / fmt::format(".plots.partial-{}", ::getpid());
+  std::error_code ec;
+  fs::remove_all(staging, ec);
+  fs::create_directories(staging, ec);
   std::string cmd = "MPLBACKEND=Agg " + python + " " + shell_quote(path);
-  for (const auto& a : args) cmd += " " + shell_quote(a);
-  if (quiet) cmd += " >/dev/null 2>&1";
-  if (std::system(cmd.c_str()) != 0) {
-    if (!quiet)
-      fmt::print(stderr, "plots skipped: {} failed (install python3-matplotlib and python3-h5py: "
-                         "scripts/install-deps); the results themselves are complete\n", path);
-    return false;
+  for (const auto& a : args) {
+    cmd += ' ';
+    cmd += shell_quote(a == out_dir ? staging.string() : a);
   }
+  cmd += " 2>&1";
+  std::string output;
+  int status = -1;
+  if (!ec) {
+    if (FILE* p = ::popen(cmd.c_str(), "r")) {
+      char buf[4096];
+      while (std::fgets(buf, sizeof buf, p)) output += buf;
+      status = ::pclose(p);
+    }
+  }
+  auto failed = [&](const std::string& why) {
+    fs::remove_all(staging, ec);
+    if (!quiet) fmt::print(stderr, "plots not written: {}; the results themselves are complete\n", why);
+    return false;
+  };
+  if (ec) return failed(fmt::format("cannot make {}: {}", staging.string(), ec.message()));
+  if (status != 0) {
+    // The script's last line says why (a missing module, a full disk).
+    const std::size_t end = output.find_last_not_of('\n');
+    const std::size_t begin = end == std::string::npos ? 0 : output.find_last_of('\n', end);
+    const std::string last =
+        end == std::string::npos
+            ? std::string()
+            : output.substr(begin == std::string::npos ? 0 : begin + 1,
+                            end + 1 - (begin == std::string::npos ? 0 : begin + 1));
+    const bool missing = output.find("ModuleNotFoundError") != std::string::npos ||
+                         output.find("ImportError") != std::string::npos;
+    return failed(fmt::format("{} failed: {}{}", path, last.empty() ? "no output" : last,
+                              missing ? " (install python3-matplotlib and python3-h5py: "
+                                        "scripts/install-deps)"
+                                      : ""));
+  }
+  // Moved in (rename: no copy can fail half-way); plots an earlier run left that this one did
+  // not make are removed, so that a report never mixes two runs' figures.
+  std::set<std::string> made;
+  for (const auto& e : fs::directory_iterator(staging, ec)) {
+    const std::string name = e.path().filename().string();
+    fs::rename(e.path(), dir / name, ec);
+    if (ec) return failed(fmt::format("cannot move {} into {}: {}", name, dir.string(), ec.message()));
+    made.insert(name);
+  }
+  for (const std::string& old : read_manifest(dir))
+    if (!made.count(old)) fs::remove(dir / old, ec);
+  fs::remove_all(staging, ec);
+  {
+    std::ofstream m(dir / manifest_name);
+    for (const std::string& name : made) m << name << "\n";
+  }
+  if (!quiet && !output.empty()) fmt::print(stderr, "{}", output);
   return true;
 }
 

@@ -101,7 +101,7 @@ CrosscheckResult run_crosscheck(const CrosscheckOptions& o) {
   write_text_file(dir + "/summary.md", md);
   std::vector<std::string> args = {dir};
   args.insert(args.end(), files.begin(), files.end());
-  if (o.plots) run_plot_script("plot_crosscheck.py", args, o.quiet);
+  if (o.plots) run_plot_script("plot_crosscheck.py", args, dir, o.quiet);
   return CrosscheckResult{md, verdict.agree};
 }
 

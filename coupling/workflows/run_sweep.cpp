@@ -161,7 +161,8 @@ SweepResult run_sweep(const std::string& sweep_file, const SweepOptions& o) {
   write_summary_h5(h5_path, plan, *summary);
   const std::string table = summary_table(plan, *summary);
   write_text_file((fs::path(dir) / "summary.md").string(), table);
-  run_plot_script("plot_sweep.py", {h5_path, (fs::path(dir) / "plots").string()}, o.quiet);
+  run_plot_script("plot_sweep.py", {h5_path, (fs::path(dir) / "plots").string()},
+                  (fs::path(dir) / "plots").string(), o.quiet);
   SweepResult r;
   r.status = SweepResult::Status::summarised;
   r.text = table;

@@ -7,7 +7,12 @@
 
 namespace sift::coupling {
 
-// Returns true when the script ran and succeeded; otherwise says why on stderr (unless quiet).
-bool run_plot_script(const std::string& script, const std::vector<std::string>& args, bool quiet);
+// The script gets `args`, with `out_dir` (one of them) replaced by a staging folder inside it; its
+// files replace the folder's plots only when it succeeded, and plots a previous call left there
+// that this one did not make are removed (the folder's .sift-plots lists them). Returns true when
+// the script ran and succeeded; otherwise says why on stderr (unless quiet): its last line, a
+// full disk or a missing module.
+bool run_plot_script(const std::string& script, const std::vector<std::string>& args,
+                     const std::string& out_dir, bool quiet);
 
 }  // namespace sift::coupling
