@@ -255,6 +255,34 @@ bool Group::exists(const std::string& name) const {
   return true;
 }
 
+std::uint64_t Group::data_hash() const {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t k = 0; k < n; ++k) h = (h ^ b[k]) * 1099511628211ull;
+  };
+  for (const std::string& name : children()) {
+    Handle obj(H5Oopen(h_.id(), name.c_str(), H5P_DEFAULT), H5Oclose);
+    if (!obj.valid()) throw IoError(file_, object(name), "cannot open");
+    mix(name.data(), name.size() + 1);
+    const H5I_type_t kind = H5Iget_type(obj.id());
+    if (kind == H5I_GROUP) {
+      const std::uint64_t sub = open_group(name).data_hash();
+      mix(&sub, sizeof sub);
+    } else if (kind == H5I_DATASET) {
+      Handle type(H5Dget_type(obj.id()), close_type);
+      if (H5Tget_class(type.id()) == H5T_INTEGER) {
+        const auto v = read_int64(name);
+        mix(v.data(), v.size() * sizeof(std::int64_t));
+      } else if (H5Tget_class(type.id()) == H5T_FLOAT) {
+        const auto v = read_double(name);
+        mix(v.data(), v.size() * sizeof(double));
+      }
+    }
+  }
+  return h;
+}
+
 std::vector<std::string> Group::children() const {
   std::vector<std::string> names;
   H5Literate(

@@ -41,6 +41,8 @@ void write_checkpoint_file(const std::string& path, const std::string& case_toml
     const h5::Group root = f.root();
     root.set_attr("case_toml", case_toml);
     body(root);
+    // What the reader checks: a flipped bit in the state resumed silently into another run.
+    root.set_attr("data_hash", static_cast<std::int64_t>(root.data_hash()));
     root.set_attr("complete", std::int64_t{1});
     f.flush();
     f.close();
@@ -70,6 +72,12 @@ void read_checkpoint_file(const std::string& path, std::string* case_toml,
   h5::File f(path, h5::File::Mode::read_only);
   const h5::Group root = f.root();
   if (!root.has_attr("complete")) throw IoError(path, "/", "checkpoint is incomplete");
+  // Checkpoints from before 2026-12-17 (evening) carry no hash and are read as they are.
+  if (root.has_attr("data_hash") &&
+      static_cast<std::uint64_t>(root.attr_int64("data_hash")) != root.data_hash())
+    throw IoError(path, "/", "corrupted: its data no longer match the hash written with it "
+                             "(a damaged disk or copy); start over with --force, or resume "
+                             "from an intact copy");
   if (case_toml) *case_toml = root.attr_string("case_toml");
   body(root);
 }

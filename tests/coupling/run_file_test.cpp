@@ -5,7 +5,9 @@
 #include <unistd.h>
 
 #include "sift/coupling/case/case_reader.hpp"
+#include "sift/coupling/io/checkpoint.hpp"
 #include "sift/coupling/io/run_file.hpp"
+#include "sift/h5/h5.hpp"
 #include "sift/error.hpp"
 
 namespace fs = std::filesystem;
@@ -100,5 +102,39 @@ TEST_CASE("a run file's case: same, another, or an analysis without [pde]'s keys
   write(sift::coupling::format_case(plain));
   CHECK(sift::coupling::run_file_case(path, plain) == RunFileCase::same);
   CHECK(sift::coupling::run_file_case(path, with_q) == RunFileCase::other);
+  fs::remove(path);
+}
+
+// A checkpoint carries a hash of its data: one changed value (a flipped bit on disk, a damaged
+// copy) is refused at resume instead of continuing silently into another run; the intact file
+// reads, and the hash does not depend on the order the data were written in.
+TEST_CASE("a corrupted checkpoint is refused", "[runfile][checkpoint]") {
+  const std::string path = temp_path("sift_ckpt_hash");
+  const std::vector<double> x{1.0, 2.0, 3.0};
+  const std::vector<std::int64_t> k{7, 8};
+  sift::coupling::write_checkpoint_file(path, "[dem]\n", [&](const sift::h5::Group& root) {
+    root.write("state/x", x);
+    root.write("state/k", std::span<const std::int64_t>(k), sift::h5::Dims{2});
+  });
+  std::string text;
+  int reads = 0;
+  sift::coupling::read_checkpoint_file(path, &text, [&](const sift::h5::Group&) { ++reads; });
+  CHECK(reads == 1);
+  CHECK(text == "[dem]\n");
+  {
+    sift::h5::File f(path, sift::h5::File::Mode::read_write);
+    // The same data written in the other order hash alike.
+    const std::string other = path + ".other";
+    sift::h5::File g(other, sift::h5::File::Mode::create_truncate);
+    g.root().write("state/k", std::span<const std::int64_t>(k), sift::h5::Dims{2});
+    g.root().write("state/x", x);
+    CHECK(g.root().data_hash() == f.root().data_hash());
+    g.close();
+    fs::remove(other);
+    f.root().write("state/x", std::vector<double>{1.0, 2.0, 3.0000000000000004});  // one ulp
+  }
+  CHECK_THROWS_WITH(
+      sift::coupling::read_checkpoint_file(path, nullptr, [](const sift::h5::Group&) {}),
+      Catch::Contains("corrupted"));
   fs::remove(path);
 }

@@ -64,6 +64,10 @@ class Group {
   Group open_group(const std::string& name) const;
   bool exists(const std::string& name) const;
   std::vector<std::string> children() const;
+  // FNV-1a over the names and stored values of every dataset below this group, in name order
+  // (numeric datasets; the attributes are not part of it). Equal for equal contents whatever the
+  // file's layout, so a checkpoint can carry it and a reader tell a corrupted file.
+  std::uint64_t data_hash() const;
 
   void write(const std::string& name, std::span<const double> data, const Dims& dims) const;
   void write(const std::string& name, std::span<const std::int64_t> data, const Dims& dims) const;
