@@ -10,6 +10,7 @@
 #include <cmath>
 #include <csignal>
 #include <filesystem>
+#include <optional>
 #include <limits>
 #include <string_view>
 #include <vector>
@@ -337,6 +338,23 @@ CaseResult run_case(const Case& c, const RunCaseOptions& o) {
       if (same(report, f))
         throw IoError(report, "", fmt::format("--report names {}, a file of this run; give "
                                               "another folder", f));
+    // The report's summary.md and figures would replace the user's own files of those names
+    // there (--report pointing at the case's folder overwrote a summary.md).
+    for (const std::string& in : case_input_files(c))
+      if (same(report, fs::path(fs::absolute(in)).parent_path().string()))
+        throw IoError(report, "", fmt::format("--report names the folder of {}, an input of "
+                                              "this run; give a folder of its own",
+                                              in));
+  }
+  // Two runs with their own -o but one --report would mix their summaries and figures: the
+  // folder is locked (beside it, as FOLDER.lock) for the whole run.
+  std::optional<OutputLock> report_lock;
+  if (!o.report_dir.empty()) {
+    std::filesystem::path folder = std::filesystem::absolute(report).lexically_normal();
+    if (folder.filename().empty()) folder = folder.parent_path();  // "rep/"
+    std::error_code ec;
+    std::filesystem::create_directories(folder.parent_path(), ec);
+    report_lock.emplace(folder.string());
   }
   if (c.engine == DemEngine::lammps)
     check_output_dir(lammps::work_dir_for(o.output), "LAMMPS's work folder beside -o");

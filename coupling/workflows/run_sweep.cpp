@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <exception>
 #include <optional>
 
 #include "sift/coupling/case/case_reader.hpp"
@@ -100,24 +101,32 @@ SweepResult run_sweep(const std::string& sweep_file, const SweepOptions& o) {
   std::optional<Summary> summary;
   Plan plan;
   bool interrupted = false;
+  // One sweep per folder: a second one started beside it overwrote the runs' logs and summary
+  // entries with "failed" (each of its runs found the other's lock). Rank 0 holds DIR/sweep.lock
+  // to the end; the ranks of one sweep share the folder.
+  std::optional<OutputLock> folder_lock;
   {
     MpiSession mpi(nullptr, nullptr);
     const bool root = mpi.rank() == 0;
     // Every rank reads the plan (it is cheap and deterministic); only rank 0 reports problems.
     int ok = 1;
-    std::optional<ConfigError> error;
+    std::exception_ptr error;
     try {
       plan = read_plan(sweep_file, o.threads);
       if (root) {
         fs::create_directories(dir);
+        folder_lock.emplace((fs::path(dir) / "sweep").string());
         check_existing(plan, dir);
       }
-    } catch (const ConfigError& e) {
+    } catch (const ConfigError&) {
       ok = 0;
-      error = e;
+      error = std::current_exception();
+    } catch (const IoError&) {
+      ok = 0;
+      error = std::current_exception();
     }
     if (!mpi.broadcast(root ? ok : 1) || !ok) {
-      if (root && error) throw *error;
+      if (root && error) std::rethrow_exception(error);
       SweepResult r;
       r.status = SweepResult::Status::refused;
       return r;

@@ -292,3 +292,43 @@ TEST_CASE("an output never replaces an input or a device, even with --force", "[
     CHECK(fs::is_fifo(fifo));
   }
 }
+
+// A report folder or a sweep folder serves one writer: two runs with their own -o and one
+// --report mixed their summaries and figures, and a second sweep into a folder marked the
+// first one's runs "failed" in their logs and the summary. Held here as another process would
+// hold them; and --report into the case's own folder (which overwrote a user's summary.md).
+TEST_CASE("a report folder and a sweep folder take one writer at a time", "[cli][output]") {
+  using sift::coupling::OutputLock;
+  const fs::path dir = scratch_dir("folder_locks");
+  SECTION("sift run --report FOLDER while another run holds it") {
+    const fs::path rep = dir / "rep";
+    const OutputLock held(rep.string());
+    const auto r = run_sift_within(60, "run " + case_path("quick.toml") + " -o " +
+                                      (dir / "a.h5").string() + " --report " + rep.string() +
+                                      "/ -q");
+    INFO(r.output);
+    CHECK(r.status == 2);
+    CHECK(has(r.output, "is being written by another sift process"));
+    CHECK_FALSE(fs::exists(dir / "a.h5.partial"));
+  }
+  SECTION("sift run --report into the case's folder") {
+    const fs::path c = dir / "q.toml";
+    fs::copy_file(case_path("quick.toml"), c, fs::copy_options::overwrite_existing);
+    const auto r = run_sift_within(60, "run " + c.string() + " -o " + (dir / "b.h5").string() +
+                                      " --report " + dir.string() + " -q");
+    INFO(r.output);
+    CHECK(r.status == 2);
+    CHECK(has(r.output, "an input of this run"));
+  }
+  SECTION("sift sweep into a folder another sweep holds") {
+    const fs::path sweep = dir / "s.sweep.toml", out = dir / "s_sweep";
+    std::ofstream(sweep) << "base = \"" << case_path("quick.toml") << "\"\n[axes]\n\"dem.seed\" = [1, 2]\n";
+    fs::create_directories(out);
+    const OutputLock held((out / "sweep").string());
+    const auto r = run_sift_within(60, "sweep " + sweep.string() + " -o " + out.string() + " -q");
+    INFO(r.output);
+    CHECK(r.status == 2);
+    CHECK(has(r.output, "is being written by another sift process"));
+    CHECK_FALSE(fs::exists(out / "000-seed-1.log"));
+  }
+}
