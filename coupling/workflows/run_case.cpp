@@ -426,22 +426,44 @@ CaseResult run_case(const Case& c, const RunCaseOptions& o) {
     if (rec.rebuilds >= 0) g.set_attr("neighbor_rebuilds", static_cast<std::int64_t>(rec.rebuilds));
   }
 
+  // After the DEM, SIGINT/SIGTERM no longer killed sift mid-analysis (exit 130/143 without a
+  // word) or mid-report: they are held until the next step ends. Before the commit the run stays
+  // .partial beside the checkpoint the DEM's end wrote, and --resume redoes the analysis; after
+  // it the run file is complete and only the report is cut short.
+  SignalGuard signals;
+  auto stop_if_signalled = [&](const char* during) {
+    if (!signals.signal()) return;
+    throw Interrupted(c.units.to_user(c.dem.t_end, Dim::time), rec.steps, -1,
+                      fmt::format("interrupted by signal {} during {}; the DEM is complete and "
+                                  "its checkpoint {} written: --resume redoes the analysis",
+                                  signals.signal(), during, ckpt),
+                      time_unit(c));
+  };
   const auto& windows = acc.results();
   write_cg_group(root, c.cg, c.units, windows);
   out.flush();
+  stop_if_signalled("the coarse-graining's output");
   const Analysis a = analyse(c, windows, dem::gravity_normal(c.dem.angle_deg));
+  stop_if_signalled("the analysis");
   write_fit_group(root, c, a);
   if (a.comparison) {
     write_pde_group(root, a.comparison->pde_params, c.units, a.comparison->pde_solution, std::nullopt);
   }
   write_compare_group(root, c, a);
   write_overlap_record(root, c, loop.overlap, windows);
+  stop_if_signalled("the analysis's output");
   out.commit();
   if (c.output.frames_interval > 0) write_xdmf(xdmf_path, o.output);
 
   const std::string summary =
       summary_markdown(c, a, rec, o.output) + overlap_summary(c, loop.overlap, windows);
-  write_report(report, summary, o.output, o.quiet, o.plots);
+  write_report(report, summary, o.output, o.quiet, o.plots && !signals.signal());
+  if (signals.signal())
+    throw Interrupted(c.units.to_user(c.dem.t_end, Dim::time), rec.steps, -1,
+                      fmt::format("interrupted by signal {} while the report was written: {} is "
+                                  "complete, the report {} may lack its plots",
+                                  signals.signal(), o.output, report),
+                      time_unit(c));
   return CaseResult{summary,
                  a.state == FlowState::steady && (a.one_species || (a.comparison && a.comparison->pass))};
 }
