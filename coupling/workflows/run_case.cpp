@@ -205,6 +205,17 @@ DemRecord run_sift_dem(const Case& c, const RunCaseOptions& o, RunFile& out, cg:
     });
     refuse_changed_case(stored_case, c, ckpt);
     engine.restore_state(s);
+    // Another thread count adds the forces in another order: the continuation is another
+    // realisation of the same flow, not the run the checkpoint's segment was part of. Allowed
+    // (the case is the same), but said, and recorded beside /dem@threads.
+    if (s.threads != c.dem.threads) {
+      if (!o.quiet)
+        fmt::print(stderr, "note: resuming a checkpoint made on {} thread(s) on {}: from here the "
+                           "trajectory is another realisation, not bitwise the uninterrupted "
+                           "run's (/dem@threads_before_resume)\n",
+                   s.threads, c.dem.threads);
+      root.require_group("dem").set_attr("threads_before_resume", std::int64_t{s.threads});
+    }
   } else {
     if (c.dem.settle_speed > 0) loop.overlap.settle = settle(engine, c, o.quiet);
   }
