@@ -217,24 +217,13 @@ struct Checker {
   }
 };
 
-// The key a bound names, the likely typo: the first of `keys` set by --set, else the first the
-// case gives, else the first.
-std::string given_or_first(const Case& c, const Checker& check,
-                           std::initializer_list<const char*> keys) {
-  for (const char* k : keys)
-    if (const auto it = check.where.find(k); it != check.where.end() && it->second.file == "--set")
-      return k;
-  for (const char* k : keys)
-    if (c.is_given(k)) return k;
-  return *keys.begin();
-}
-
-// The key a bound on a product names when several of its factors are given: a key set by --set
-// before one the case gives (the likely typo), and of those the one whose value multiplies the
-// product most against a unit value (--set pde.depth=1e-12 beside pde.q = 1 names the depth).
+// The key a bound names, the likely typo: a key set by --set before one the case gives, else the
+// first listed; and where a bound is a product of several, the one whose value multiplies it most
+// against a unit value (--set pde.depth=1e-12 beside pde.q = 1 names the depth). Equal factors:
+// the first listed.
 struct KeyFactor {
   const char* key;
-  double factor;  // how much the key's value multiplies the product, against a value of 1
+  double factor = 1.0;  // how much the key's value multiplies the product, against a value of 1
 };
 std::string likeliest_key(const Case& c, const Checker& check, std::initializer_list<KeyFactor> keys) {
   auto by_set = [&](const char* k) {
@@ -290,7 +279,8 @@ void check_pde_solve(const Case& c, const Checker& check, const continuum::PdePa
   const double dt = continuum::erk_ssp_step(rhs, p.cfl);
   const double cell_steps = std::isfinite(dt) ? p.cells * std::ceil(p.t_end / dt) : 0.0;
   if (!(cell_steps <= c.limits.max_pde_cell_steps))
-    check.fail(given_or_first(c, check, {"pde.cfl", q_key, D_key, "pde.cells", "pde.depth", time_key}),
+    check.fail(likeliest_key(c, check, {{"pde.cfl"}, {q_key}, {D_key}, {"pde.cells"}, {"pde.depth"},
+                                        {time_key}}),
                fmt::format("{}: the explicit integrator needs {:.3g} cells x steps ({} cells, step "
                            "{:.3g} from pde.cfl), more than limits.max_pde_cell_steps = {:.3g}",
                            which, cell_steps, p.cells, c.units.to_user(dt, Dim::time),

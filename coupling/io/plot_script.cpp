@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <string_view>
 
 namespace sift::coupling {
 
@@ -70,13 +71,9 @@ bool run_plot_script(const std::string& script, const std::vector<std::string>& 
   if (ec) return failed(fmt::format("cannot make {}: {}", staging.string(), ec.message()));
   if (status != 0) {
     // The script's last line says why (a missing module, a full disk).
-    const std::size_t end = output.find_last_not_of('\n');
-    const std::size_t begin = end == std::string::npos ? 0 : output.find_last_of('\n', end);
-    const std::string last =
-        end == std::string::npos
-            ? std::string()
-            : output.substr(begin == std::string::npos ? 0 : begin + 1,
-                            end + 1 - (begin == std::string::npos ? 0 : begin + 1));
+    std::string_view last = output;
+    while (!last.empty() && last.back() == '\n') last.remove_suffix(1);
+    last.remove_prefix(last.rfind('\n') + 1);  // npos + 1 == 0: a single line stays whole
     const bool missing = output.find("ModuleNotFoundError") != std::string::npos ||
                          output.find("ImportError") != std::string::npos;
     return failed(fmt::format("{} failed: {}{}", path, last.empty() ? "no output" : last,
