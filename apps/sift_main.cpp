@@ -27,16 +27,27 @@ struct CommonOptions {
   bool quiet = false;
 };
 
-// -o "" would otherwise fall back to the default name, as if no -o had been given.
-const CLI::Validator non_empty_path(
-    [](std::string& s) { return s.empty() ? std::string("an empty path") : std::string(); }, "PATH");
+// -o "" would otherwise fall back to the default name, as if no -o had been given. A control
+// character (a newline) is legal in a Linux name but breaks every log, table and message that
+// names the output, one path per line.
+const CLI::Validator output_path(
+    [](std::string& s) {
+      if (s.empty()) return std::string("an empty path");
+      for (const char ch : s)
+        if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f)
+          return fmt::format("control character {} in the path '{}'",
+                             sift::quote_for_message(std::string(1, ch)),
+                             sift::quote_for_message(s));
+      return std::string();
+    },
+    "PATH");
 
 void add_case_options(CLI::App* cmd, CommonOptions& o, bool with_output) {
   cmd->add_option("CASE", o.case_path, "case file (TOML)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--set", o.sets, "override a case key: --set dotted.key=value (repeatable)");
   if (with_output) {
     cmd->add_option("-o,--output", o.output, "run file to write (default: CASE name + .h5)")
-        ->check(non_empty_path);
+        ->check(output_path);
     cmd->add_flag("--force", o.force, "overwrite an existing output");
   }
   cmd->add_flag("-q,--quiet", o.quiet, "no progress output");
@@ -76,7 +87,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1 << 20));
   run->add_flag("--resume", resume, "continue an interrupted run from its checkpoint");
   run->add_option("--report", report_dir, "report folder (default: OUTPUT name + _report)")
-      ->check(non_empty_path);
+      ->check(output_path);
 
   auto* pde = app.add_subcommand("pde", "only the [pde] part, with exact-solution errors");
   add_case_options(pde, pde_o, true);
@@ -104,7 +115,7 @@ int main(int argc, char** argv) {
   cg->add_option("--set", cg_o.sets,
                  "override a key: --set cg.key=value (with --from also dem.* and interop.*)");
   cg->add_option("-o,--output", cg_o.output, "run file to write (default: INPUT name + _cg.h5)")
-      ->check(non_empty_path);
+      ->check(output_path);
   cg->add_flag("--force", cg_o.force, "overwrite an existing output");
   cg->add_flag("-q,--quiet", cg_o.quiet, "no progress output");
 
@@ -120,7 +131,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000));
   cross->add_option("--ranks", cross_o.ranks, "MPI ranks of each LAMMPS run")->check(CLI::Range(1, 1 << 20));
   cross->add_option("-o,--output", cross_o.output_dir, "folder of the runs and the report (default: CASE name + _crosscheck)")
-      ->check(non_empty_path);
+      ->check(output_path);
   cross->add_flag("--no-plots", cross_no_plots, "no PNG plots");
   cross->add_flag("-q,--quiet", cross_o.quiet, "no progress output");
 
@@ -130,7 +141,7 @@ int main(int argc, char** argv) {
   sweep->add_option("SWEEP", sweep_path, "sweep file (TOML)")->required()->check(CLI::ExistingFile);
   sweep->add_option("-o,--output", sweep_o.output_dir,
                     "folder for the run files and the summary (default: SWEEP name + _sweep)")
-      ->check(non_empty_path);
+      ->check(output_path);
   sweep->add_option("--threads", sweep_o.threads, "OpenMP threads per rank (overrides threads_per_rank)")
       ->check(CLI::Range(1, 256));
   sweep->add_flag("--reports", sweep_o.reports, "draw every run's report plots too");
@@ -159,6 +170,9 @@ int main(int argc, char** argv) {
   }
 
   try {
+    for (const auto* sets : {&run_o.sets, &pde_o.sets, &check_o.sets, &cg_o.sets, &cross_o.sets})
+      coupling::refuse_repeated_overrides(*sets, "--set");
+    coupling::refuse_repeated_overrides(cross_o.lammps_sets, "--set-lammps");
     if (*check) {
       if (list_keys) return keys_command(stdout);
       if (check_o.case_path.empty()) {

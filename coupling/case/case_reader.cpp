@@ -624,6 +624,21 @@ Case read(const toml::table& root, const std::string& name, const std::vector<st
 
 }  // namespace
 
+void refuse_repeated_overrides(const std::vector<std::string>& overrides, const std::string& flag) {
+  std::map<std::string, std::string> seen;
+  for (const std::string& arg : overrides) {
+    const auto eq = arg.find('=');
+    if (eq == std::string::npos) continue;  // parse_override names the missing '='
+    const std::string key = arg.substr(0, eq), value = arg.substr(eq + 1);
+    const auto [it, fresh] = seen.emplace(key, value);
+    if (!fresh)
+      throw ConfigError(flag, 0, key, value,
+                        fmt::format("given twice on the command line ({}={} before it)", key,
+                                    quote_for_message(it->second)),
+                        fmt::format("one {} per key", flag));
+  }
+}
+
 toml::table parse_toml(const std::string& text, const std::string& name) {
   check_toml_shape(text, name);
   try {

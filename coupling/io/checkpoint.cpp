@@ -68,7 +68,8 @@ void write_checkpoint_file(const std::string& path, const std::string& case_toml
 }
 
 void read_checkpoint_file(const std::string& path, std::string* case_toml,
-                          const std::function<void(const h5::Group&)>& body) {
+                          const std::function<void(const h5::Group&)>& body,
+                          const std::string& start_over) {
   h5::File f(path, h5::File::Mode::read_only);
   const h5::Group root = f.root();
   if (!root.has_attr("complete")) throw IoError(path, "/", "checkpoint is incomplete");
@@ -76,8 +77,8 @@ void read_checkpoint_file(const std::string& path, std::string* case_toml,
   if (root.has_attr("data_hash") &&
       static_cast<std::uint64_t>(root.attr_int64("data_hash")) != root.data_hash())
     throw IoError(path, "/", "corrupted: its data no longer match the hash written with it "
-                             "(a damaged disk or copy); start over with --force, or resume "
-                             "from an intact copy");
+                             "(a damaged disk or copy); " + start_over +
+                             ", or resume from an intact copy");
   if (case_toml) *case_toml = root.attr_string("case_toml");
   body(root);
 }
@@ -160,7 +161,8 @@ std::string case_changes(const std::string& checkpoint_case, const std::string& 
 }
 
 dem::State read_checkpoint(const std::string& path, std::string* case_toml,
-                           const std::function<void(const h5::Group&)>& extra) {
+                           const std::function<void(const h5::Group&)>& extra,
+                           const std::string& start_over) {
   dem::State s;
   read_checkpoint_file(path, case_toml, [&](const h5::Group& root) {
     if (!root.exists("dem_state"))
@@ -196,7 +198,7 @@ dem::State read_checkpoint(const std::string& path, std::string* case_toml,
     if (rng.size() != s.rng.size()) throw IoError(path, "/dem_state/rng", "wrong size");
     for (std::size_t k = 0; k < rng.size(); ++k) s.rng[k] = std::bit_cast<std::uint64_t>(rng[k]);
     if (extra) extra(root);
-  });
+  }, start_over);
   return s;
 }
 

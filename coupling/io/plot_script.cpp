@@ -35,7 +35,11 @@ std::set<std::string> read_manifest(const fs::path& dir) {
 
 bool run_plot_script(const std::string& script, const std::vector<std::string>& args,
                      const std::string& out_dir, bool quiet) {
-  const std::string path = std::string(SIFT_SCRIPTS_DIR) + "/" + script;
+  return run_plot_script_at(std::string(SIFT_SCRIPTS_DIR) + "/" + script, args, out_dir, quiet);
+}
+
+bool run_plot_script_at(const std::string& path, const std::vector<std::string>& args,
+                        const std::string& out_dir, bool quiet) {
   const std::string python = "/usr/bin/python3";
   if (!fs::exists(python) || !fs::exists(path)) {
     if (!quiet) fmt::print(stderr, "plots skipped: needs {} and {}\n", python, path);

@@ -36,6 +36,8 @@ RunOutcome run_point(const Point& p, const std::string& out_dir, int rank, bool 
   // starts again (force: its half-written .partial is replaced).
   ro.resume = fs::exists(checkpoint_path(out)) && fs::exists(out + ".partial");
   ro.force = true;
+  ro.start_over = fmt::format("start this run over by removing {} and {} (sift sweep has no --force)",
+                              checkpoint_path(out), out + ".partial");
   o.resumed = ro.resume;
   const std::string log_path = (fs::path(out_dir) / (p.name + ".log")).string();
   std::FILE* log = std::fopen(log_path.c_str(), "a");

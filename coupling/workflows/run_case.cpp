@@ -154,7 +154,8 @@ std::string without_keys_dropped_since(const std::string& stored_case, const Cas
   });
 }
 
-void refuse_changed_case(const std::string& stored_text, const Case& c, const std::string& ckpt) {
+void refuse_changed_case(const std::string& stored_text, const Case& c, const std::string& ckpt,
+                         const std::string& start_over) {
   const std::string stored_case = without_keys_dropped_since(upgraded_case_text(stored_text), c);
   std::string now = without_keys_added_since(stored_case, format_case(c), c);
   // A checkpoint from before sift run honoured [pde]'s q, D, depth and initial state: those keys
@@ -168,8 +169,7 @@ void refuse_changed_case(const std::string& stored_text, const Case& c, const st
                       fmt::format("the case differs from the one the checkpoint {} was made "
                                   "with: {}",
                                   ckpt, changes.empty() ? "(formatting only)" : changes),
-                      "resume with the same case and --set values, or start over (--force "
-                      "instead of --resume)");
+                      "resume with the same case and --set values, or " + start_over);
   }
 }
 
@@ -197,13 +197,15 @@ DemRecord run_sift_dem(const Case& c, const RunCaseOptions& o, RunFile& out, cg:
   if (o.resume) {
     std::string stored_case;
     const dem::State s = read_checkpoint(ckpt, &stored_case, [&](const h5::Group& g) {
+      // The case first (its text is read before this): another case's checkpoint is refused
+      // naming the keys that differ, not by whichever accumulator shape they change.
+      refuse_changed_case(stored_case, c, ckpt, o.start_over);
       acc.restore(g.open_group("cg_accumulator"));
       loop.next_frame = g.attr_int64("next_frame");
       if (g.exists("peak_overlap")) loop.overlap.peak = g.read_double("peak_overlap");
       loop.wall_before = g.has_attr("dem_wall_s") ? g.attr_double("dem_wall_s")
                                                   : std::numeric_limits<double>::quiet_NaN();
-    });
-    refuse_changed_case(stored_case, c, ckpt);
+    }, o.start_over);
     engine.restore_state(s);
     // Another thread count adds the forces in another order: the continuation is another
     // realisation of the same flow, not the run the checkpoint's segment was part of. Allowed
@@ -413,8 +415,8 @@ CaseResult run_case(const Case& c, const RunCaseOptions& o) {
     lo.checkpoint = ckpt;
     if (o.resume) {
       std::string stored_case;
-      read_checkpoint_file(ckpt, &stored_case, [](const h5::Group&) {});
-      refuse_changed_case(stored_case, c, ckpt);
+      read_checkpoint_file(ckpt, &stored_case, [](const h5::Group&) {}, o.start_over);
+      refuse_changed_case(stored_case, c, ckpt, o.start_over);
     }
     SignalGuard signals;
     lo.stop = &g_signal;

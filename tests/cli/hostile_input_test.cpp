@@ -128,17 +128,23 @@ TEST_CASE("a long value is quoted at most a few hundred characters", "[cli][host
   fs::remove_all(dir);
 }
 
-TEST_CASE("a --set value is one line and an unknown command is named", "[cli][hostile]") {
+TEST_CASE("a --set value is one line, a key is set once, and an unknown command is named", "[cli][hostile]") {
   const std::string case_file = case_path("pde-homogeneous.toml");
   // The newline's rest (pde.depth=3) was read by TOML and silently dropped.
   require_refused(run_sift("check " + case_file + " --set \"$(printf 'pde.cells=40\\npde.depth = 3')\""),
                   "--set: key 'pde.cells' = 40\\npde.depth = 3: control character \\n in --set");
+  // A key given twice kept the last value unsaid (TOML refuses a repeated key in a file).
+  require_refused(run_sift("check " + case_file + " --set pde.cells=40 --set pde.depth=2 --set pde.cells=80"),
+                  "--set: key 'pde.cells' = 80: given twice on the command line (pde.cells=40 before it)");
+  require_refused(run_sift("crosscheck " + case_path("crosscheck.toml") +
+                           " --set-lammps dem.friction=0.3 --set-lammps dem.friction=0.4"),
+                  "--set-lammps: key 'dem.friction' = 0.4: given twice");
   const auto r = run_sift("frobnicate");
   require_refused(r, "unknown command 'frobnicate'");
   CHECK(r.output.find("run, pde, check, cg, crosscheck, sweep") != std::string::npos);
 }
 
-TEST_CASE("usage errors say error:, and an empty -o is refused, not replaced by the default",
+TEST_CASE("usage errors say error:, and an empty -o or one with a newline is refused",
           "[cli][hostile]") {
   const std::string case_file = case_path("pde-homogeneous.toml");
   require_refused(run_sift("check"), "error: sift check: a CASE file is required");
@@ -148,6 +154,11 @@ TEST_CASE("usage errors say error:, and an empty -o is refused, not replaced by 
   require_refused(run_sift("pde " + case_file + " -q -o ''"), "error: --output: an empty path");
   require_refused(run_sift("sweep " + case_path("size-ratio.sweep.toml") + " --dry-run -o ''"),
                   "error: --output: an empty path");
+  // A newline in a name split the output's path over two lines of every log and table.
+  require_refused(run_sift("pde " + case_file + " -q -o \"$(printf 'a\\nb.h5')\""),
+                  "error: --output: control character \\n in the path 'a\\nb.h5'");
+  require_refused(run_sift("run " + case_file + " -q --report \"$(printf 'r\\tx')\""),
+                  "error: --report: control character \\t in the path");
 }
 
 TEST_CASE("interop: a directory given as a dump is named as such", "[cli][hostile][interop]") {

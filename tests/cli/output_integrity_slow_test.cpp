@@ -164,6 +164,34 @@ TEST_CASE("an interrupted run is not started over by mistake, nor resumed into a
   CHECK(r.status == 2);
   CHECK(has(r.output, "the case differs from the one the checkpoint"));
   CHECK(has(r.output, "dem.restitution = 0.5 (the checkpoint's case: 0.6)"));
+  // ... also where the change alters the coarse-graining's accumulators (one window more): the
+  // case is compared before they are read
+  r = run_sift(run + opts + " --set cg.windows.length=1 --resume");
+  INFO(r.output);
+  CHECK(r.status == 2);
+  CHECK(has(r.output, "cg.windows.length = 1.0 (the checkpoint's case: 2.0)"));
+
+  // a sweep that finds this checkpoint as one of its runs', of another case: the run fails
+  // naming the files to remove, not sift run's --force, which sweep does not have
+  {
+    const fs::path sweep_out = dir / "sweep";
+    fs::create_directories(sweep_out);
+    fs::copy_file(dir / "run.ckpt.h5", sweep_out / "000-restitution-0.5.ckpt.h5");
+    fs::copy_file(out + ".partial", sweep_out / "000-restitution-0.5.h5.partial");
+    std::ofstream(dir / "study.toml")
+        << "base = \"" << case_path("quick.toml") << "\"\n[set]\n\"dem.t_end\" = 10\n"
+        << "\"cg.steady_window\" = [6, 10]\n\"cg.windows.length\" = 2\n"
+        << "\"cg.windows.stop\" = 8\n\"output.checkpoint_interval\" = 0.3\n"
+        << "[axes]\n\"dem.restitution\" = [0.5]\n";
+    r = run_sift("sweep " + (dir / "study.toml").string() + " -q -o " + sweep_out.string());
+    INFO(r.output);
+    CHECK(r.status == 3);
+    const std::string log = slurp(sweep_out / "000-restitution-0.5.log");
+    INFO(log);
+    CHECK(has(log, "dem.restitution = 0.5 (the checkpoint's case: 0.6)"));
+    CHECK(has(log, "removing " + (sweep_out / "000-restitution-0.5.ckpt.h5").string()));
+    CHECK_FALSE(has(log, "--force instead"));
+  }
 
   // --resume without the .partial: refused naming it
   fs::rename(out + ".partial", dir / "aside");

@@ -14,6 +14,11 @@ namespace sift::coupling {
 // overrides are "dotted.key=value" strings; the value is read as TOML (so `--set cg.kernel=gauss`
 // and `--set cg.kernel="gauss"` both work) and validated like the file's.
 Case read_case(const std::string& path, const std::vector<std::string>& overrides = {});
+// A command line's `flag key=value` list (--set, --set-lammps) with a key given twice is refused
+// (ConfigError naming both values): on the command line, as in TOML, one value per key; the
+// later one would otherwise win unsaid. Workflows that add their own overrides after the
+// user's (a sweep's axes, crosscheck's seeds) do so deliberately and are not checked.
+void refuse_repeated_overrides(const std::vector<std::string>& overrides, const std::string& flag);
 Case read_case_text(const std::string& text, const std::string& name,
                     const std::vector<std::string>& overrides = {});
 // The same for the case of a run whose stored frames sift cg samples again: the bound on the

@@ -16,9 +16,12 @@ std::string checkpoint_path(const std::string& run_file_path);
 // written to a temporary file that is synced and renamed into place.
 void write_checkpoint_file(const std::string& path, const std::string& case_toml,
                            const std::function<void(const h5::Group&)>& body);
-// Reads one back (IoError if missing or incomplete): the case text, then `body`.
+// Reads one back (IoError if missing, incomplete or corrupted): the case text, then `body`.
+// `start_over` is the advice in the corruption message: how the caller starts the run over.
+inline const std::string start_over_with_force = "start over with --force";
 void read_checkpoint_file(const std::string& path, std::string* case_toml,
-                          const std::function<void(const h5::Group&)>& body);
+                          const std::function<void(const h5::Group&)>& body,
+                          const std::string& start_over = start_over_with_force);
 
 // sift's engine: the DEM state. `extra` lets the caller add its own groups (e.g. coarse-graining accumulators) to the same
 // file before it is renamed into place. A write that fails (h5::WriteError, e.g. a full disk)
@@ -29,7 +32,8 @@ void write_checkpoint(const std::string& path, const dem::State& s, const std::s
 // Reads the DEM state; `extra` reads the caller's groups. Throws IoError if the file is missing
 // or incomplete.
 dem::State read_checkpoint(const std::string& path, std::string* case_toml = nullptr,
-                           const std::function<void(const h5::Group&)>& extra = {});
+                           const std::function<void(const h5::Group&)>& extra = {},
+                           const std::string& start_over = start_over_with_force);
 
 // The keys whose values differ between two resolved case texts (format_case: `key = value`
 // lines under [table] headers), as "dem.t_end = 200.0 (the checkpoint's case: 300.0); ...";

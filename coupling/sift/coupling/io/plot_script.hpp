@@ -14,5 +14,8 @@ namespace sift::coupling {
 // full disk or a missing module.
 bool run_plot_script(const std::string& script, const std::vector<std::string>& args,
                      const std::string& out_dir, bool quiet);
+// The same for a script at any path (tests; sift's own scripts are found by name above).
+bool run_plot_script_at(const std::string& script_path, const std::vector<std::string>& args,
+                        const std::string& out_dir, bool quiet);
 
 }  // namespace sift::coupling

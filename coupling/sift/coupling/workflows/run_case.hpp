@@ -14,6 +14,9 @@ struct RunCaseOptions : OutputOptions {
   std::string report_dir;  // "" = OUTPUT stem + "_report"
   bool plots = true;       // draw the report's PNGs (a sweep leaves them to its summary)
   int ranks = 0;           // MPI ranks of LAMMPS (dem.engine = "lammps"); 0 = 1
+  // How this caller starts an interrupted run over, for the messages that refuse to resume it
+  // (a changed case, a corrupted checkpoint): sift run's --force; a sweep names the point's files.
+  std::string start_over = "start over with --force instead of --resume";
 };
 
 struct CaseResult {
