@@ -211,6 +211,43 @@ TEST_CASE("an interrupted run is not started over by mistake, nor resumed into a
   fs::remove_all(dir);
 }
 
+TEST_CASE("an interrupt during the analysis keeps the run .partial, and --resume redoes the "
+          "analysis as the uninterrupted run did it", "[slow][output]") {
+  const fs::path dir = scratch_dir("analysis_interrupt");
+  // The only checkpoint is the DEM's last one, written just before the analysis starts; a fine
+  // PDE grid makes the analysis take seconds, so that the signal lands inside it.
+  const std::string opts = short_run + " --set output.checkpoint_interval=1000 --set pde.cells=3000";
+  const std::string out = (dir / "run.h5").string(), whole = (dir / "whole.h5").string();
+  const std::string log = (dir / "interrupted.log").string();
+  // One shell starts sift, waits for that checkpoint, interrupts and reaps it: its exit status.
+  const auto sh = run_command(
+      "/bin/bash -c 'CI=true " + std::string(SIFT_EXE) + " run " + case_path("quick.toml") +
+      " -o " + out + opts + " > " + log + " 2>&1 & pid=$!; for i in $(seq 1200); do [ -e " +
+      (dir / "run.ckpt.h5").string() + " ] && break; sleep 0.05; done; sleep 0.2; " +
+      "kill -INT $pid; wait $pid; echo status=$?'");
+  const std::string said = slurp(log);
+  INFO(sh.output);
+  INFO(said);
+  CHECK(has(sh.output, "status=3"));
+  CHECK(has(said, "during the analysis"));
+  CHECK(has(said, "--resume redoes the analysis"));
+  CHECK_FALSE(fs::exists(out));  // not committed: nothing that looks complete
+  CHECK(fs::exists(out + ".partial"));
+
+  auto r = run_sift("run " + case_path("quick.toml") + " -o " + out + opts + " --resume");
+  INFO(r.output);
+  CHECK((r.status == 0 || r.status == 1));
+  check_complete_run_file(out);
+  r = run_sift("run " + case_path("quick.toml") + " -o " + whole + opts);
+  CHECK((r.status == 0 || r.status == 1));
+  sift::h5::File a(out, sift::h5::File::Mode::read_only), b(whole, sift::h5::File::Mode::read_only);
+  for (const char* name : {"cg/phi_l", "fit/q", "fit/q_ls", "pde/phi", "compare/l1"}) {
+    INFO(name);
+    CHECK(a.root().read_double(name) == b.root().read_double(name));
+  }
+  fs::remove_all(dir);
+}
+
 TEST_CASE("a full disk stops the run at the failed write with exit 3, no crash, checkpoint intact",
           "[slow][output]") {
   const fs::path dir = scratch_dir("full_disk");
