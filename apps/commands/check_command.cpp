@@ -12,11 +12,7 @@ int check_command(const std::string& case_path, const std::vector<std::string>& 
   const auto c = coupling::read_case(case_path, sets);
   // Where the case runs: a LAMMPS case needs lmp here (run and crosscheck ask the same).
   if (c.engine == coupling::DemEngine::lammps) coupling::lammps::require_lmp();
-  coupling::EstimateHost host;
-#if defined(__x86_64__)
-  host.avx512 = __builtin_cpu_supports("avx512f");
-#endif
-  fmt::print(out, "# {}: valid\n{}\n{}", case_path, coupling::case_summary(c, host),
+  fmt::print(out, "# {}: valid\n{}\n{}", case_path, coupling::case_summary(c, coupling::this_host()),
              coupling::format_case(c));
   return exit_ok;
 }

@@ -31,6 +31,11 @@ struct RunCost {
   static constexpr double step_gain = 1.78;
   static constexpr double gain_from_particles = 1100, full_gain_particles = 6000;
   static constexpr double build_penalty = 1.45;
+  // The same engine on a 2-core Zen 3 without AVX-512 (AVX2): the soft paper case took 2.1x
+  // the estimate above on one thread and 1.8x on two (runs to 4 s; the 100-s run on two threads:
+  // 1.75x). One factor per thread count, not refitted costs: the split between steps and builds
+  // was not measured there.
+  static constexpr double avx2_one_thread = 2.1, avx2_two_threads = 1.8;
 };
 
 // Flowing particles and the monolayer base's (about 0.7 per unit of base area).
@@ -40,7 +45,15 @@ double counted_particles(const dem::DemParams& d) {
 
 }  // namespace
 
-DemWork estimated_dem_work(const Case& c) {
+EstimateHost this_host() {
+  EstimateHost host;
+#if defined(__x86_64__)
+  host.avx512 = __builtin_cpu_supports("avx512f");
+#endif
+  return host;
+}
+
+DemWork estimated_dem_work(const Case& c, EstimateHost host) {
   const auto& d = c.dem;
   DemWork w;
   w.steps = std::ceil(d.t_end / d.time_step);
@@ -56,6 +69,7 @@ DemWork estimated_dem_work(const Case& c) {
   }
   w.seconds = n * (w.steps * RunCost::step_cost / step_gain +
                    w.builds * RunCost::build_cost * build_factor);
+  if (!host.avx512) w.seconds *= d.threads > 1 ? RunCost::avx2_two_threads : RunCost::avx2_one_thread;
   return w;
 }
 
@@ -104,15 +118,12 @@ std::string case_summary(const Case& c, EstimateHost host) {
   s += fmt::format("# dem: {} small + {} large flowing, dt = t_c/{:.4g} = {:.4g} (scaled), "
                    "{:.4g} steps, k_n(small-small) = {:.4g}\n",
                    d.n_small, d.n_large, d.contact_time / d.time_step, d.time_step, steps, kn);
-  const DemWork w = estimated_dem_work(c);
+  const DemWork w = estimated_dem_work(c, host);
   s += fmt::format("# estimated DEM wall time: {:.3g} s on {} thread(s) ({:.4g} steps, about {:.3g} "
-                   "neighbour-list builds; sift engine, at costs measured on a 2-core AVX-512 "
-                   "host)\n",
-                   w.seconds, d.threads, w.steps, w.builds);
-  if (!host.avx512)
-    s += "# note: this CPU has no AVX-512, so the DEM's SIMD loops run at half width: on a "
-         "2-core Zen 3 (AVX2) host the soft paper case to t = 4 s took 2.1x this estimate on "
-         "1 thread and 1.8x on 2 (docs/performance.md)\n";
+                   "neighbour-list builds; sift engine, at costs measured on a 2-core {} host: "
+                   "the paper scene's runs within 10%, small scenes' within 40%)\n",
+                   w.seconds, d.threads, w.steps, w.builds,
+                   host.avx512 ? "AVX-512 (Zen 5)" : "AVX2 (Zen 3; this CPU has no AVX-512)");
   const CgWork cw = estimated_cg_work(c);
   s += fmt::format("# estimated coarse-graining wall time of the samples: {:.3g} s ({:.4g} samples "
                    "on about {:.0f} profile nodes, point terms {}; {:.3g} kernel terms in all, at "

@@ -1,7 +1,10 @@
 #include "sift/coupling/io/run_file.hpp"
 
+#include <fmt/core.h>
+
 #include <ctime>
 #include <filesystem>
+#include <random>
 
 #include "sift/coupling/case/case_reader.hpp"
 #include "sift/coupling/case/case_schema.hpp"
@@ -52,11 +55,20 @@ void RunFile::write_header(const Case& c) {
   r.set_attr("git_commit", sift::git_commit);
   r.set_attr("case_toml", format_case(c));
   r.set_attr("created", utc_timestamp());
+  // Ties the file to its checkpoints: `-o X` and `-o X.h5` share X.ckpt.h5, so another run could
+  // replace the checkpoint of this one's .partial, and a resume would join two runs' data.
+  std::random_device entropy;
+  r.set_attr("run_id", fmt::format("{:08x}{:08x}", entropy(), entropy()));
   r.set_attr("units", c.units.si ? "SI" : "scaled");
   // Scale factors from scaled to output units (1 for a scaled case).
   r.set_attr("length_scale", c.units.length());
   r.set_attr("time_scale", c.units.time());
   r.set_attr("mass_scale", c.units.mass());
+}
+
+std::string RunFile::run_id() const {
+  const h5::Group r = root();
+  return r.has_attr("run_id") ? r.attr_string("run_id") : std::string();
 }
 
 void RunFile::commit() {

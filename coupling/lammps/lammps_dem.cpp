@@ -84,6 +84,7 @@ struct Progressed {
 void save(const RunOptions& o, const Case& c, const Progressed& at, const cg::CgAccumulator& acc,
           const OverlapRecord& overlap) {
   write_checkpoint_file(o.checkpoint, format_case(c), [&](const h5::Group& root) {
+    root.set_attr("run_id", o.run_id);
     const h5::Group g = root.require_group("lammps_state");
     g.set_attr("step", static_cast<std::int64_t>(at.step));
     g.set_attr("restart", at.restart);

@@ -75,8 +75,9 @@ struct LoopState {
 };
 
 void save(const std::string& path, const Case& c, const dem::Engine& engine,
-          const cg::CgAccumulator& acc, const LoopState& loop) {
+          const cg::CgAccumulator& acc, const LoopState& loop, const std::string& run_id) {
   write_checkpoint(path, engine.save_state(), format_case(c), [&](const h5::Group& root) {
+    root.set_attr("run_id", run_id);
     acc.save(root.require_group("cg_accumulator"));
     root.set_attr("next_frame", static_cast<std::int64_t>(loop.next_frame));
     // The engine's running peak of the interval in progress is not part of dem::State (a
@@ -171,6 +172,36 @@ void refuse_changed_case(const std::string& stored_text, const Case& c, const st
                                   ckpt, changes.empty() ? "(formatting only)" : changes),
                       "resume with the same case and --set values, or " + start_over);
   }
+}
+
+// A resume joins the .partial's frames to the checkpoint's state: both must be one run's. Their
+// run ids must match (files from before run ids: their cases must), or the data of two runs
+// would end up in one complete-looking file (-o X and -o X.h5 share X.ckpt.h5, and --force on
+// either replaces it).
+void refuse_other_runs_checkpoint(const RunFile& out, const std::string& ckpt,
+                                  const std::string& start_over) {
+  std::string ckpt_case, ckpt_id;
+  read_checkpoint_file(ckpt, &ckpt_case, [&](const h5::Group& root) {
+    if (root.has_attr("run_id")) ckpt_id = root.attr_string("run_id");
+  }, start_over);
+  const std::string file_id = out.run_id();
+  const h5::Group r = out.root();
+  const std::string file_case = r.has_attr("case_toml") ? r.attr_string("case_toml") : "";
+  const bool same =
+      !ckpt_id.empty() && !file_id.empty()
+          ? ckpt_id == file_id
+          : comparable_case_text(upgraded_case_text(file_case)) ==
+                comparable_case_text(upgraded_case_text(ckpt_case));
+  if (!same)
+    throw IoError(out.partial_path(), "",
+                  fmt::format("is not the run that checkpoint {} continues ({}): another run of "
+                              "the same name replaced the checkpoint (-o NAME and -o NAME.h5 "
+                              "share it); {}",
+                              ckpt,
+                              ckpt_id.empty() || file_id.empty()
+                                  ? std::string("their cases differ")
+                                  : fmt::format("run ids {} and {}", file_id, ckpt_id),
+                              start_over));
 }
 
 DemRecord record_of(const dem::Engine& engine, const Case& c) {
@@ -297,7 +328,7 @@ DemRecord run_sift_dem(const Case& c, const RunCaseOptions& o, RunFile& out, cg:
             std::chrono::duration<double>(clock::now() - last_checkpoint).count();
         if (signals.signal() || since >= c.output.checkpoint_interval) {
           out.flush();  // first: a checkpoint must never be ahead of the .partial
-          save(ckpt, c, engine, acc, loop);
+          save(ckpt, c, engine, acc, loop, out.run_id());
           last_checkpoint = clock::now();
           if (signals.signal()) {
             progress.stop("interrupted");
@@ -316,7 +347,7 @@ DemRecord run_sift_dem(const Case& c, const RunCaseOptions& o, RunFile& out, cg:
     progress.stop("failed");
     throw in_case_units(e, c);
   }
-  save(ckpt, c, engine, acc, loop);
+  save(ckpt, c, engine, acc, loop, out.run_id());
   progress.finish();
   DemRecord rec = record_of(engine, c);
   rec.first_step = first_step;
@@ -397,6 +428,7 @@ CaseResult run_case(const Case& c, const RunCaseOptions& o) {
   }
   const h5::Group root = out.root();
   if (!o.resume) out.write_header(c);
+  if (o.resume) refuse_other_runs_checkpoint(out, ckpt, o.start_over);
 
   cg::CgAccumulator acc(c.cg);
   LoopState loop;
@@ -413,6 +445,7 @@ CaseResult run_case(const Case& c, const RunCaseOptions& o) {
     lo.resume = o.resume;
     lo.work_dir = lammps::work_dir_for(o.output);
     lo.checkpoint = ckpt;
+    lo.run_id = out.run_id();
     if (o.resume) {
       std::string stored_case;
       read_checkpoint_file(ckpt, &stored_case, [](const h5::Group&) {}, o.start_over);

@@ -69,7 +69,7 @@ SweepResult planned(const Plan& plan, const std::string& dir) {
   out += fmt::format("# sweep {}: {} runs of {}, {} thread(s) each, into {}/\n", plan.sweep_file,
                      plan.points.size(), plan.base, plan.threads_per_rank, dir);
   for (const auto& p : plan.points) {
-    const double s = estimated_dem_work(p.resolved).seconds;
+    const double s = estimated_dem_work(p.resolved, this_host()).seconds;
     total += s;
     longest = std::max(longest, s);
     const bool complete = fs::exists(run_file_of(dir, p));

@@ -166,7 +166,8 @@ TEST_CASE("an interrupted run is not started over by mistake, nor resumed into a
   CHECK(has(r.output, "dem.restitution = 0.5 (the checkpoint's case: 0.6)"));
   // ... also where the change alters the coarse-graining's accumulators (one window more): the
   // case is compared before they are read
-  r = run_sift(run + opts + " --set cg.windows.length=1 --resume");
+  r = run_sift(run + " --set dem.t_end=10 --set cg.steady_window=[6,10] --set cg.windows.length=1 "
+                     "--set cg.windows.stop=8 -q --set output.checkpoint_interval=0.3 --resume");
   INFO(r.output);
   CHECK(r.status == 2);
   CHECK(has(r.output, "cg.windows.length = 1.0 (the checkpoint's case: 2.0)"));
@@ -208,6 +209,38 @@ TEST_CASE("an interrupted run is not started over by mistake, nor resumed into a
   INFO(r.output);
   CHECK((r.status == 0 || r.status == 1));
   check_complete_run_file(out);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a resume never joins one run's .partial to another run's checkpoint", "[slow][output]") {
+  const fs::path dir = scratch_dir("two_runs");
+  const std::string opts = short_run + " --set output.checkpoint_interval=0.3";
+  interrupted_run(dir, opts);  // run A: run.h5.partial and run.ckpt.h5
+  // Run B, -o run (no .h5): its side files are run A's; --force starts it over, replacing the
+  // checkpoint, and it is interrupted too.
+  const int pid = start_sift("run " + case_path("quick.toml") + " -o " + (dir / "run").string() +
+                             opts + " --set dem.seed=2 --force");
+  REQUIRE(pid > 0);
+  const auto before = fs::last_write_time(dir / "run.ckpt.h5");
+  const auto replaced = [&] {
+    std::error_code ec;
+    const auto t = fs::last_write_time(dir / "run.ckpt.h5", ec);
+    return !ec && t != before;
+  };
+  for (int i = 0; i < 1200 && !replaced(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  REQUIRE(replaced());
+  ::kill(pid, SIGINT);
+  wait_exit(pid);
+  REQUIRE(fs::exists(dir / "run.h5.partial"));
+  // Resuming A's file from B's checkpoint, with B's case (so the case check alone passes):
+  // refused, and nothing committed (it used to give a run.h5 with A's frames and B's fields).
+  const auto r = run_sift("run " + case_path("quick.toml") + " -o " + (dir / "run.h5").string() +
+                          opts + " --set dem.seed=2 --resume");
+  INFO(r.output);
+  CHECK(r.status == 2);
+  CHECK(has(r.output, "run.h5.partial: is not the run that checkpoint"));
+  CHECK_FALSE(fs::exists(dir / "run.h5"));
   fs::remove_all(dir);
 }
 

@@ -43,17 +43,20 @@ TEST_CASE("DEM work estimate: a second thread is credited only for large scenes"
   CHECK(large2 > large1 / 2.0);  // never more than the two cores
 }
 
-TEST_CASE("sift check says when its costs were measured on another kind of CPU", "[case]") {
+TEST_CASE("sift check estimates for the CPU class it runs on", "[case]") {
   using sift::coupling::case_summary;
   const auto c = chute(300, 1, 100.0);
   const std::string on_avx512 = case_summary(c, {.avx512 = true});
   const std::string on_avx2 = case_summary(c, {.avx512 = false});
-  CHECK(on_avx512.find("no AVX-512") == std::string::npos);
-  CHECK(on_avx2.find("this CPU has no AVX-512") != std::string::npos);
-  // The estimate itself is the same line on both: the note qualifies it, it does not rescale.
-  const auto line = [](const std::string& s) {
-    const auto b = s.find("# estimated DEM wall time");
-    return s.substr(b, s.find('\n', b) - b);
-  };
-  CHECK(line(on_avx512) == line(on_avx2));
+  CHECK(on_avx512.find("AVX-512 (Zen 5) host") != std::string::npos);
+  CHECK(on_avx2.find("AVX2 (Zen 3; this CPU has no AVX-512) host") != std::string::npos);
+  // Without AVX-512 the SIMD loops are half as wide: slower on one thread and on two, by less
+  // than the width (the loops are not all of a step).
+  for (int threads : {1, 2}) {
+    const auto t = chute(5000, threads, 10.0);
+    const double wide = estimated_dem_work(t, {.avx512 = true}).seconds;
+    const double narrow = estimated_dem_work(t, {.avx512 = false}).seconds;
+    CHECK(narrow > 1.5 * wide);
+    CHECK(narrow < 2.5 * wide);
+  }
 }

@@ -7,23 +7,24 @@
 
 namespace sift::coupling {
 
-// The CPU the estimate is for. The costs were measured on AVX-512 hosts; without AVX-512 the
-// DEM's SIMD loops run at half the width (the caller asks the CPU: the summary stays a function
-// of its arguments).
+// The CPU class the estimate is for: the costs were measured on two 2-core hosts, one with
+// AVX-512 (Zen 5) and one without (Zen 3, AVX2), where the DEM's SIMD loops run at half the
+// width. The summary stays a function of its arguments: the caller asks the CPU (this_host()).
 struct EstimateHost {
   bool avx512 = true;
 };
+EstimateHost this_host();
 
 // The derived quantities `sift check` prints above the resolved case.
 std::string case_summary(const Case& c, EstimateHost host = {});
 
-// The DEM's work and wall time on the measured host class (2 cores, AVX-512): steps and
-// neighbour-list builds counted, at measured costs (docs/performance.md, "What sift check
-// estimates").
+// The DEM's work and wall time on the host class: steps and neighbour-list builds counted, at
+// the costs measured there (docs/performance.md, "What sift check estimates" and "sift check's
+// estimate on a host without AVX-512").
 struct DemWork {
   double steps = 0, builds = 0, seconds = 0;
 };
-DemWork estimated_dem_work(const Case& c);
+DemWork estimated_dem_work(const Case& c, EstimateHost host = {});
 
 // Profile nodes the coarse-graining spans: the packing's height at its loosest (dem.fill_fraction)
 // plus the base, a large particle and six kernel widths, over cg.dz.

@@ -25,9 +25,12 @@ class RunFile {
   RunFile(const RunFile&) = delete;
   RunFile& operator=(const RunFile&) = delete;
 
-  // Root attributes: sift_version, git_commit, case_toml (the resolved case), created, and the
-  // unit scale factors of an SI case.
+  // Root attributes: sift_version, git_commit, case_toml (the resolved case), created, run_id
+  // (random, new for every run started; its checkpoints carry it too), and the unit scale factors
+  // of an SI case.
   void write_header(const Case& c);
+  // The file's run_id ("" for a file written before runs had one).
+  std::string run_id() const;
   h5::Group root() const { return file_->root(); }
   void flush() const { file_->flush(); }
   // Flushes, closes and renames NAME.h5.partial to NAME.h5.

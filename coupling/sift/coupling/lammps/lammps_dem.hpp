@@ -20,6 +20,7 @@ struct RunOptions {
   bool resume = false;
   std::string work_dir;    // data file, decks, logs, dumps and restart files
   std::string checkpoint;  // NAME.ckpt.h5
+  std::string run_id;      // the run file's, written into each checkpoint (RunFile::run_id)
   const std::atomic<int>* stop = nullptr;  // set by SIGINT/SIGTERM
 };
 
