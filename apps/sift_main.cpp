@@ -3,6 +3,7 @@
 // verdict, 2 bad input or usage, 3 a run that failed.
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
+#include <omp.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -64,6 +65,9 @@ std::string default_output(const std::string& case_path, const std::string& suff
 
 int main(int argc, char** argv) {
   using namespace sift;
+  // The DEM's parallel regions need the team they ask for (fixed row ranges per thread): with
+  // OMP_DYNAMIC=true the runtime may start fewer, and the run stopped with exit 3.
+  omp_set_dynamic(0);
   CLI::App app{"sift: verify continuum segregation models against particle simulations"};
   app.set_version_flag("--version", std::string(sift::version) + " (" + sift::git_commit + ")");
   app.require_subcommand(1);

@@ -1,6 +1,7 @@
 #include "sift/coupling/case/case_reader.hpp"
 
 #include <fmt/core.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cctype>
@@ -442,6 +443,14 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where, F
                fmt::format("shorter than cg.sample_interval = {}: no sample would fall in it",
                            c.units.to_user(cg.sample_interval, Dim::time)),
                "t1 - t0 >= cg.sample_interval");
+  // sift's engine needs every thread it asks for (its row ranges are fixed per thread): under
+  // OMP_THREAD_LIMIT it stopped with exit 3 after the run file was made, leaving a .partial no
+  // command could continue.
+  if (frames == Frames::run && c.engine == DemEngine::sift && d.threads > omp_get_thread_limit())
+    check.fail("dem.threads",
+               fmt::format("more threads than OMP_THREAD_LIMIT = {} allows", omp_get_thread_limit()),
+               fmt::format("at most {} (--threads or dem.threads), or raise OMP_THREAD_LIMIT",
+                           omp_get_thread_limit()));
   if (frames == Frames::run) {
     // The coarse-graining's time: with cg.dz = 0.001 and a sample every step it was 22 s a sample
     // for thousands of samples, and check said nothing. (sift cg samples stored frames, as many

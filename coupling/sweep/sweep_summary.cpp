@@ -162,7 +162,7 @@ Summary summarise(const Plan& plan, const std::string& out_dir, const std::vecto
 
 void write_summary_h5(const std::string& path, const Plan& plan, const Summary& s) {
   const std::string partial = path + ".partial";
-  {
+  try {
     h5::File f(partial, h5::File::Mode::create_truncate);
     const h5::Group root = f.root();
     root.set_attr("sift_version", sift::version);
@@ -250,6 +250,14 @@ void write_summary_h5(const std::string& path, const Plan& plan, const Summary& 
       root.write("groups/" + col + "_mean", m);
       root.write("groups/" + col + "_std", sd);
     }
+    // Closed here, checked: the destructor's close cannot report a full disk, and a summary
+    // whose last writes were lost was renamed into place (hostile-input hunt).
+    f.flush();
+    f.close();
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(partial, ec);
+    throw;
   }
   std::error_code ec;
   fs::rename(partial, path, ec);

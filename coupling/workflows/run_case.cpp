@@ -414,8 +414,14 @@ CaseResult run_case(const Case& c, const RunCaseOptions& o) {
     throw IoError(ckpt, "", "no checkpoint to resume from (run without --resume)");
   if (!o.resume && !o.force && !fs::exists(o.output) &&
       (fs::exists(partial) || fs::exists(ckpt))) {
-    std::string left = fs::exists(partial) ? partial : "";
-    if (fs::exists(ckpt)) left += (left.empty() ? "" : " and ") + ckpt;
+    // Without a checkpoint (a run that failed or was killed before its first) there is nothing
+    // to resume: only --force is advice that can be followed.
+    if (!fs::exists(ckpt))
+      throw IoError(o.output, "",
+                    fmt::format("a failed or interrupted run of it left {} and no checkpoint to "
+                                "continue from; start over with --force (which replaces it)",
+                                partial));
+    std::string left = fs::exists(partial) ? partial + " and " + ckpt : ckpt;
     throw IoError(o.output, "",
                   fmt::format("an interrupted run of it left {}; continue it with --resume, or "
                               "start over with --force (which replaces them)",
@@ -499,11 +505,19 @@ CaseResult run_case(const Case& c, const RunCaseOptions& o) {
   write_overlap_record(root, c, loop.overlap, windows);
   stop_if_signalled("the analysis's output");
   out.commit();
-  if (c.output.frames_interval > 0) write_xdmf(xdmf_path, o.output);
-
   const std::string summary =
       summary_markdown(c, a, rec, o.output) + overlap_summary(c, loop.overlap, windows);
-  write_report(report, summary, o.output, o.quiet, o.plots && !signals.signal());
+  // From here the run file is complete: a write that fails (a full disk) fails the run (exit 3)
+  // and says so, so that nobody redoes the DEM for a missing summary.md.
+  try {
+    if (c.output.frames_interval > 0) write_xdmf(xdmf_path, o.output);
+    write_report(report, summary, o.output, o.quiet, o.plots && !signals.signal());
+  } catch (const std::exception& e) {
+    throw h5::WriteError(o.output, "",
+                         fmt::format("complete (every result is in it), but the files beside "
+                                     "it could not be written: {}",
+                                     e.what()));
+  }
   if (signals.signal())
     throw Interrupted(c.units.to_user(c.dem.t_end, Dim::time), rec.steps, -1,
                       fmt::format("interrupted by signal {} while the report was written: {} is "

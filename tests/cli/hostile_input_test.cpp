@@ -257,3 +257,25 @@ TEST_CASE("sift cg refuses run files it would coarse-grain wrongly", "[cli][host
   CHECK_FALSE(fs::exists(dir / "out.h5"));
   fs::remove_all(dir);
 }
+
+TEST_CASE("the environment's OpenMP thread limit is checked before a run makes any file",
+          "[cli][hostile]") {
+  // Under OMP_THREAD_LIMIT the engine's region got fewer threads than its row ranges and the run
+  // stopped with exit 3 after making a .partial that neither a rerun nor --resume could take.
+  require_refused(run_command("OMP_THREAD_LIMIT=1 " + std::string(SIFT_EXE) + " check " +
+                              case_path("quick.toml") + " --set dem.threads=2 2>&1 >/dev/null"),
+                  "key 'dem.threads' = 2: more threads than OMP_THREAD_LIMIT = 1 allows");
+  const fs::path dir = scratch_dir("hostile_thread_limit");
+  const std::string out = (dir / "run.h5").string();
+  require_refused(run_command("OMP_THREAD_LIMIT=1 " + std::string(SIFT_EXE) + " run " +
+                              case_path("quick.toml") + " -o " + out + " --threads 2 -q 2>&1"),
+                  "more threads than OMP_THREAD_LIMIT");
+  CHECK(fs::is_empty(dir));
+  // A .partial without a checkpoint (a run that failed before its first): --resume cannot take
+  // it, so the advice is --force alone.
+  write(dir / "run.h5.partial", "");
+  const auto r = run_sift("run " + case_path("quick.toml") + " -o " + out + " -q");
+  require_refused(r, "no checkpoint to continue from; start over with --force");
+  CHECK_FALSE(has(r.output, "--resume"));
+  fs::remove_all(dir);
+}

@@ -6,7 +6,8 @@
 
 namespace sift::coupling {
 
-// Throws IoError naming the path when the text cannot be written completely.
+// Throws IoError naming the path when it cannot be created (a bad or unwritable path: bad input),
+// h5::WriteError when the writing fails (a full disk: a failed run).
 void write_text_file(const std::string& path, const std::string& text);
 
 }  // namespace sift::coupling
