@@ -64,8 +64,8 @@ continuum::Profile parse_profile_text(std::string_view text, const std::string& 
                           two_columns);
     const double v = zv[1];
     if (!(v >= spec.lo && v <= spec.hi))
-      throw ConfigError(file, n, "", fmt::format("{}", v), "profile value out of range",
-                        fmt::format("[{}, {}]", spec.lo, spec.hi));
+      throw ConfigError(file, n, "", "", fmt::format("{}: value {} out of range", key, v),
+                        fmt::format("values in [{}, {}]", spec.lo, spec.hi));
     const double z = units.to_scaled(zv[0], Dim::length);
     const double scaled = units.to_scaled(v, spec.value_dim);
     // Finite in the file's SI units, and out of range in the case's scaled ones (a d_s of 1e-12 m
@@ -78,7 +78,9 @@ continuum::Profile parse_profile_text(std::string_view text, const std::string& 
                                     std::isfinite(z) ? v : zv[0]),
                         "a value whose scaled size is finite");
     if (!prof.z.empty() && !(z > prof.z.back()))
-      throw ConfigError(file, n, "", fmt::format("{}", zv[0]), "z not strictly ascending", "");
+      throw ConfigError(file, n, "", "",
+                        fmt::format("{}: z {} is not above the previous point's", key, zv[0]),
+                        "z strictly ascending, one point per line");
     prof.z.push_back(z);
     prof.value.push_back(scaled);
   }

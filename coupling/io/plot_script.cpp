@@ -9,6 +9,8 @@
 #include <set>
 #include <string_view>
 
+#include "sift/coupling/io/text_file.hpp"
+
 namespace sift::coupling {
 
 namespace fs = std::filesystem;
@@ -86,21 +88,40 @@ bool run_plot_script_at(const std::string& path, const std::vector<std::string>&
                                       : ""));
   }
   // Moved in (rename: no copy can fail half-way); plots an earlier run left that this one did
-  // not make are removed, so that a report never mixes two runs' figures.
+  // not make are removed, so that a report never mixes two runs' figures. The manifest is
+  // written (whole, checked) before the move with the old plots and the new ones, so that a
+  // failure anywhere leaves it listing every plot in the folder; after it, with the new ones.
   std::set<std::string> made;
-  for (const auto& e : fs::directory_iterator(staging, ec)) {
-    const std::string name = e.path().filename().string();
-    fs::rename(e.path(), dir / name, ec);
-    if (ec) return failed(fmt::format("cannot move {} into {}: {}", name, dir.string(), ec.message()));
-    made.insert(name);
+  for (const auto& e : fs::directory_iterator(staging, ec)) made.insert(e.path().filename().string());
+  const std::set<std::string> before = read_manifest(dir);
+  auto write_manifest = [&](const std::set<std::string>& names) {
+    std::string text;
+    for (const std::string& name : names) text += name + "\n";
+    write_text_file((dir / manifest_name).string(), text);
+  };
+  try {
+    std::set<std::string> both = before;
+    both.insert(made.begin(), made.end());
+    write_manifest(both);
+  } catch (const std::exception& e) {
+    return failed(e.what());
   }
-  for (const std::string& old : read_manifest(dir))
+  for (const std::string& name : made) {
+    fs::rename(staging / name, dir / name, ec);
+    if (ec) return failed(fmt::format("cannot move {} into {}: {}", name, dir.string(), ec.message()));
+  }
+  for (const std::string& old : before)
     if (!made.count(old)) fs::remove(dir / old, ec);
   fs::remove_all(staging, ec);
-  {
-    std::ofstream m(dir / manifest_name);
-    for (const std::string& name : made) m << name << "\n";
+  try {
+    write_manifest(made);
+  } catch (const std::exception&) {
+    // It still lists the old plots as well, which are gone: harmless.
   }
+  // The script named the staging folder, which is gone.
+  for (std::size_t at = output.find(staging.string()); at != std::string::npos;
+       at = output.find(staging.string(), at + dir.string().size()))
+    output.replace(at, staging.string().size(), dir.string());
   if (!quiet && !output.empty()) fmt::print(stderr, "{}", output);
   return true;
 }
