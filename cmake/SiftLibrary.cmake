@@ -37,7 +37,9 @@ function(sift_add_test_suite name dir)
     target_include_directories(${target} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
     target_compile_definitions(${target} PRIVATE
       SIFT_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SIFT_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
-    catch_discover_tests(${target} PROPERTIES LABELS ${label}
+    # --warn NoTests: a name CTest cannot pass whole (a ";" splits it) matches no test case and
+    # must fail, not pass with nothing run.
+    catch_discover_tests(${target} EXTRA_ARGS --warn NoTests PROPERTIES LABELS ${label}
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   endforeach()
 endfunction()

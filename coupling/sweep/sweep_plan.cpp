@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <limits>
 #include <map>
@@ -66,6 +67,10 @@ std::vector<std::pair<std::string, const toml::node*>> flatten(const toml::table
 }
 
 // A file-name-safe rendering of a value: 2.0 -> "2.0", "gauss" -> "gauss", [1, 2] -> "1_2".
+// A value's part of a run's file names: its letters, digits and . - +, other runs of characters
+// as one '_'. A long one (an array of output times) is cut to its first characters and a hash
+// of the whole value: a name of 300 characters was longer than a file name may be, and the sweep
+// stopped at its first run with a bare "File name too long".
 std::string label_of(const std::string& toml_value) {
   std::string s;
   for (char ch : toml_value) {
@@ -75,8 +80,18 @@ std::string label_of(const std::string& toml_value) {
       s += '_';
   }
   while (!s.empty() && s.back() == '_') s.pop_back();
+  constexpr std::size_t longest = 32, kept = 23;
+  if (s.size() > longest) {
+    std::uint64_t h = 1469598103934665603ull;  // FNV-1a of the value as written
+    for (const unsigned char ch : toml_value) h = (h ^ ch) * 1099511628211ull;
+    s = fmt::format("{}~{:08x}", s.substr(0, kept), static_cast<std::uint32_t>(h ^ (h >> 32)));
+  }
   return s.empty() ? "x" : s;
 }
+
+// Longest run name: a file name holds 255 bytes, and the run's files add suffixes to it (the
+// longest, NAME.ckpt.h5.tmp and NAME_report's lock, under 20).
+constexpr std::size_t max_run_name = 200;
 
 std::string last_segment(const std::string& key) {
   const auto dot = key.rfind('.');
@@ -193,6 +208,14 @@ Plan read_plan(const std::string& sweep_file, int threads_override) {
       pt.name += fmt::format("-{}-{}", last_segment(p.axes[i].key), label_of(p.axes[i].values[at[i]]));
     }
     pt.overrides.push_back(fmt::format("dem.threads={}", p.threads_per_rank));
+    if (pt.name.size() > max_run_name)
+      throw ConfigError(sweep_file, p.axes.front().line, "axes", "",
+                        fmt::format("run {} has a name of {} bytes ({}...), longer than a file "
+                                    "name may be with the suffixes of its files",
+                                    k, pt.name.size(), pt.name.substr(0, 60)),
+                        fmt::format("run names of at most {} bytes: fewer axes in one sweep, or "
+                                    "axis keys with shorter last segments",
+                                    max_run_name));
     try {
       pt.resolved = read_case(p.base, pt.overrides);
     } catch (const ConfigError& e) {

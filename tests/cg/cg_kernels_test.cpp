@@ -86,7 +86,7 @@ TEST_CASE("cg kernel choice: with_kernel dispatches and cutoffs follow the width
   CHECK(kernel_cutoff(KernelKind::heaviside, 1.5) == 1.5);
 }
 
-TEST_CASE("cg line integral: closed form equals quadrature; flat limit is continuous",
+TEST_CASE("cg line integral: closed form equals quadrature, flat limit is continuous",
           "[cg][kernel]") {
   const LucyKernel k(1.0);
   std::mt19937 rng(3);

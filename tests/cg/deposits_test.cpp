@@ -88,7 +88,7 @@ TEST_CASE("deposits: the equal split gives each constituent half of the line bet
   CHECK(d.beta_s.isApprox(V(0.5, 0, -1)));  // half the force on the small one, at each centre
 }
 
-TEST_CASE("deposits: wall partners give one extended line; base-base gives nothing", "[cg]") {
+TEST_CASE("deposits: wall partners give one extended line, base-base gives nothing", "[cg]") {
   const Frame f = frame();
   // Base particle listed first: the flowing particle's line, with the force on it (-F).
   const V F(0, 1, -4), c(1, 0, 1.25);

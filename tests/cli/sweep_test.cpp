@@ -4,6 +4,8 @@
 #include <catch2/catch.hpp>
 
 #include <fstream>
+#include <sstream>
+#include <vector>
 
 #include "cli/support/run_sift.hpp"
 
@@ -78,5 +80,32 @@ TEST_CASE("sift sweep --dry-run lists every run of the product and starts none",
     CHECK(r.output.find(name) != std::string::npos);
   CHECK(r.output.find("006-") == std::string::npos);  // 2 x 3 runs, no more
   CHECK_FALSE(fs::exists(dir / "out"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("long axis values give short and distinct run names",
+          "[cli][sweep]") {
+  const fs::path dir = scratch_dir("sweep_long_names");
+  // Two output-time lists alike in their first 40 characters: each label is cut to a prefix
+  // and a hash of the whole value (a 300-character name stopped the sweep: File name too long).
+  std::string a = "[", b = "[";
+  for (int k = 1; k <= 40; ++k) {
+    a += std::to_string(k) + ".0, ";
+    b += std::to_string(k) + ".0, ";
+  }
+  a += "41.0]";
+  b += "42.0]";
+  const std::string sweep =
+      write_sweep(dir, "[set]\n\"pde.t_end\" = 50.0\n[axes]\n\"pde.output_times\" = [" + a + ", " + b + "]\n");
+  const auto r = run_sift("sweep " + sweep + " --dry-run -o " + (dir / "out").string());
+  INFO(r.output);
+  CHECK(r.status == 0);
+  std::vector<std::string> names;
+  std::istringstream lines(r.output);
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("00", 0) == 0) names.push_back(line.substr(0, line.find(' ')));
+  REQUIRE(names.size() == 2);
+  CHECK(names[0] != names[1]);
+  for (const auto& n : names) CHECK(n.size() < 60);
   fs::remove_all(dir);
 }

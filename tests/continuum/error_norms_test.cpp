@@ -10,7 +10,7 @@
 
 using sift::continuum::error_norms;
 
-TEST_CASE("error norms: mean and largest absolute difference; a NaN propagates", "[pde]") {
+TEST_CASE("error norms: mean and largest absolute difference, a NaN propagates", "[pde]") {
   const std::vector<double> exact{0.2, 0.2, 0.2, 0.2};
   const auto e = error_norms(std::vector<double>{0.1, 0.5, 0.2, 0.25}, exact);
   CHECK(e.l1 == Approx((0.1 + 0.3 + 0.0 + 0.05) / 4).epsilon(1e-14));

@@ -70,7 +70,7 @@ TEST_CASE("The right-hand side is conservative for arbitrary data and profiles",
   }
 }
 
-TEST_CASE("The full right-hand side is the sum of its IMEX parts; diffusion Jacobian is exact", "[continuum][rhs]") {
+TEST_CASE("The full right-hand side is the sum of its IMEX parts, diffusion Jacobian is exact", "[continuum][rhs]") {
   PdeParams p = params_with(Scheme::godunov_muscl, 0.03, 12);
   p.D_profile = {{0.0, 2.0}, {0.01, 0.05}};
   const SegregationRhs rhs(p);
@@ -96,7 +96,7 @@ TEST_CASE("The full right-hand side is the sum of its IMEX parts; diffusion Jaco
   }
 }
 
-TEST_CASE("Face values of q and D come from the profiles; invalid input is rejected", "[continuum][rhs]") {
+TEST_CASE("Face values of q and D come from the profiles, invalid input is rejected", "[continuum][rhs]") {
   PdeParams p = params_with(Scheme::godunov_muscl, 0.0, 4);
   p.q_profile = {{0.0, 2.0}, {0.0, 4.0}};  // q = 2 z
   const SegregationRhs rhs(p);

@@ -224,7 +224,7 @@ TEST_CASE("PDE fit: a start that barely moves the PDE (q0 up to 1000x too small)
   CHECK(none.pde_solves <= 5 * 40);
 }
 
-TEST_CASE("seeded comparison: the PDE's own history agrees with it; a history that stays mixed "
+TEST_CASE("seeded comparison: the PDE's own history agrees with it, a history that stays mixed "
           "does not rise", "[pipeline]") {
   const Case c = pde_case();
   const double q = 0.05, D = 0.02, h = 10.0, t_e = 3.0;

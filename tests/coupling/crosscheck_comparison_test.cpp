@@ -101,7 +101,7 @@ TEST_CASE("crosscheck: bounds widen to Student's t for few seeds", "[crosscheck]
   for (int n = 2; n < 40; ++n) CHECK(scalar_bound(n + 1, n + 1) <= scalar_bound(n, n));
 }
 
-TEST_CASE("crosscheck: a quantity on one side only is reported, not judged; nothing judged is "
+TEST_CASE("crosscheck: a quantity on one side only is reported, not judged, nothing judged is "
           "no agreement",
           "[crosscheck]") {
   std::mt19937 rng(9);

@@ -122,7 +122,7 @@ TEST_CASE("lammps deck: the input names every type pair, the frozen base and one
   CHECK(input_deck(p, scene, s).find("read_restart    state.b.restart") != std::string::npos);
 }
 
-TEST_CASE("lammps process: OpenMPI refusing root is named with what to set; other output is not",
+TEST_CASE("lammps process: OpenMPI refusing root is named with what to set, other output is not",
           "[lammps]") {
   const std::string dir = std::filesystem::temp_directory_path() / "sift_launcher_refusal";
   std::filesystem::create_directories(dir);

@@ -40,7 +40,7 @@ TEST_CASE("overlap watch: a collision's rise and fall passes, growth past a cont
   CHECK(w.observe(std::numeric_limits<double>::quiet_NaN()) == OverlapWatch::Verdict::above_limit);
 }
 
-TEST_CASE("overlap watch: an enduring contact loaded for several contact times is not a blow-up; "
+TEST_CASE("overlap watch: an enduring contact loaded for several contact times is not a blow-up, "
           "growth past 2 sqrt(d_s/g) is", "[dem][failure]") {
   // The paper's soft scene: t_c = 4e-4 s = 0.0511 sqrt(d_s/g) at d_s = 0.6 mm, dt = t_c/50.
   const double tc = 4e-4 / std::sqrt(0.6e-3 / 9.81), dt = tc / 50;
