@@ -18,7 +18,7 @@ int pde_command(const coupling::Case& c, const coupling::OutputOptions& o, std::
     fmt::print(f, "exact solution {}\n", r.exact->description());
     fmt::print(f, "{:>12} {:>12} {:>12} {:>12}\n", "t", "L1", "Linf", "mass");
     for (int k = 0; k < sol.nt(); ++k) {
-      const bool valid = sol.t[k] >= r.exact->valid_from();
+      const bool valid = r.exact->applies_at(sol.t[k]);
       fmt::print(f, "{:>12.6g} {:>12.4e} {:>12.4e} {:>12.4e}{}\n", t_user(sol.t[k]),
                  r.errors->l1[k], r.errors->linf[k], r.errors->mass[k],
                  valid ? "" : "  (before the exact solution applies)");

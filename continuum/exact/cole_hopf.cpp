@@ -9,7 +9,6 @@ namespace sift::continuum::exact {
 
 namespace {
 constexpr double pi = std::numbers::pi;
-constexpr int max_modes = 200000;
 
 // b_n scaled by e^{-m}, m = max(a, 0), so that (1 - (-1)^n e^a) cannot overflow.
 double scaled_b(int n, double Pe, double phi0, double k, double a, double m) {
@@ -32,6 +31,10 @@ ColeHopf::ColeHopf(double peclet, double phi0_small) : Pe_(peclet), phi0_(phi0_s
   // |b_n| peaks at small n; scanning the first modes bounds it well enough for scaling.
   for (int n = 1; n <= 64; ++n)
     log_b_max_ = std::max(log_b_max_, std::log(std::abs(scaled_b(n, Pe_, phi0_, k_, a_, m_)) + 1e-300));
+}
+
+double ColeHopf::first_accurate_time(double peclet) {
+  return 40.0 * peclet / (pi * pi * static_cast<double>(max_modes) * max_modes);
 }
 
 int ColeHopf::modes(double t) const {

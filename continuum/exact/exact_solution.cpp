@@ -110,8 +110,16 @@ std::optional<ExactSolution> exact_solution_for(const PdeParams& params) {
     if (hyperbolic) return make(ExactModel::homogeneous_hyperbolic, init.phi_large);
     // The Fourier series for psi cancels to a relative e^{-|a|}, a = Pe (phi_l - 1/2), near a
     // wall at early times: beyond |a| = 20 it cannot give 1e-8, so no exact solution is claimed.
-    if (std::abs(params.q * params.h / params.D * (init.phi_large - 0.5)) > 20.0) return std::nullopt;
-    return make(ExactModel::cole_hopf, init.phi_large);
+    const double Pe = params.q * params.h / params.D;
+    if (std::abs(Pe * (init.phi_large - 0.5)) > 20.0) return std::nullopt;
+    // The series needs about sqrt(40 Pe / (pi^2 t)) modes: beyond Pe = 1e12 no output time a
+    // run would ask for is reached with max_modes (and at Pe = 1e200 its coefficients, ~Pe^2,
+    // overflowed: sift pde printed NaN errors with exit 0). Before first_accurate_time the
+    // values are a truncated series, marked as before the solution applies.
+    if (!(Pe <= 1e12)) return std::nullopt;
+    ExactSolution d = make(ExactModel::cole_hopf, init.phi_large);
+    d.valid_from_ = exact::ColeHopf::first_accurate_time(Pe) * params.h / params.q;
+    return d;
   }
   if (hyperbolic) {
     if (init.kind == InitialKind::inverse) return make(ExactModel::inverse_hyperbolic, init.phi_large);

@@ -119,7 +119,25 @@ TEST_CASE("exact_solution_for recognises A-D and the dimensional scaling", "[con
   REQUIRE(e);
   CHECK(e->name() == "D");
   CHECK(e->peclet() == Approx(10.0));
-  CHECK(e->valid_from() == 0.0);
+  CHECK(e->valid_from() < 1e-8);  // the series' modes suffice almost at once
+  CHECK(e->applies_at(0.0));
+  {
+    // Far out in Pe the series cannot be summed: no exact solution is claimed (at Pe = 1e200
+    // its coefficients overflowed and sift pde printed NaN errors).
+    auto far = p;
+    far.initial.phi_large = 0.5;  // a = Pe (phi - 1/2) = 0: only the Pe bound refuses
+    far.D = far.q * far.h / 1e13;
+    CHECK_FALSE(exact_solution_for(far));
+    far.D = 1e-200;
+    CHECK_FALSE(exact_solution_for(far));
+    far.D = far.q * far.h / 1e9;  // still summed, from 4e-2 h/q on, with finite values
+    const auto d = exact_solution_for(far);
+    REQUIRE(d);
+    CHECK(d->valid_from() > 1e-2 * far.h / far.q);
+    CHECK_FALSE(d->applies_at(0.5 * d->valid_from()));
+    for (double z : {0.01, 0.5, 0.99})
+      CHECK(std::isfinite(d->phi_large(z * far.h, 2.0 * d->valid_from())));
+  }
   p.initial.kind = InitialKind::inverse;
   e = exact_solution_for(p);
   REQUIRE(e);

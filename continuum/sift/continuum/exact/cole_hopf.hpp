@@ -17,8 +17,13 @@ class ColeHopf {
   double average_large(double a, double b, double t) const;  // a < b
   std::vector<double> cell_averages_large(int cells, double t) const;  // over [0, 1]
 
-  // Modes kept at time t: the first N with n^2 pi^2 t / Pe <= 40 (at least 64).
+  // Modes kept at time t: the first N with n^2 pi^2 t / Pe <= 40 (at least 64, at most
+  // max_modes).
   int modes(double t) const;
+  static constexpr int max_modes = 200000;
+  // The earliest (scaled) time at which max_modes reach that accuracy: 40 Pe / (pi N)^2.
+  // Before it the series is cut short and its values are not the solution.
+  static double first_accurate_time(double peclet);
 
  private:
   struct LogPsi {

@@ -28,9 +28,16 @@ class ExactSolution {
   ExactModel model() const { return model_; }
   std::string_view name() const;         // "A", "B", "C", "D", "segregated"
   std::string_view description() const;  // one line, for logs and the HDF5 model attribute
-  // Earliest time from which the formula is the solution (to round-off): 0 except for C used as
-  // the solution of a non-uniform diffusive start, where the slowest mode has decayed by e^-36.
+  // Earliest time from which the formula is the solution (to round-off): 0 for A, B and the
+  // segregated state; for C used as the solution of a non-uniform diffusive start, where the
+  // slowest mode has decayed by e^-36; for D, where its series' modes reach that accuracy
+  // (ColeHopf::first_accurate_time: 1e-9 of h/q at Pe = 10, 1e-2 at Pe = 1e8).
   double valid_from() const { return valid_from_; }
+  // Whether the formula is the solution at t: from valid_from(), and for D also at t = 0 (its
+  // uniform start).
+  bool applies_at(double t) const {
+    return t >= valid_from_ || (t == 0.0 && model_ == ExactModel::cole_hopf);
+  }
 
   double phi_large(double z, double t) const;
   double average_large(double z0, double z1, double t) const;
@@ -47,7 +54,8 @@ class ExactSolution {
 };
 
 // The exact solution of a case, if it has one: constant q > 0 and D (no profiles), and
-//   uniform start:  A if D = 0, D if D > 0;
+//   uniform start:  A if D = 0, D if 0 < Pe = q h / D <= 1e12 (none beyond: see
+//                   valid_from());
 //   inverse start:  B if D = 0, C (valid_from() > 0) if D > 0;
 //   normal start:   the segregated steady state if D = 0, C (valid_from() > 0) if D > 0;
 //   profile start:  C (valid_from() > 0) if D > 0, none if D = 0.
