@@ -576,8 +576,12 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where, F
     const char* scheme = p.scheme == continuum::Scheme::central ? "central" : "central4";
     check.fail(c.pde_D_file.empty() ? "pde.diffusivity" : "pde.diffusivity_file",
                fmt::format("{} fluxes need diffusion{}", scheme,
-                           c.pde_D_file.empty() ? ""
-                                                : ": the file's D is 0 at every inner face of the pde.cells grid"),
+                           !c.pde_D_file.empty()
+                               ? ": the file's D is 0 at every inner face of the pde.cells grid"
+                           : c.is_given("pde.diffusivity")
+                               ? ""
+                               : ", and pde.diffusivity is not given (sift pde solves with D = 0, "
+                                 "and sift run's fitted D may be 0)"),
                fmt::format("D > 0 (pde.diffusivity, or pde.diffusivity_file with some D > 0) "
                            "with pde.scheme = \"{}\", or another scheme",
                            scheme));

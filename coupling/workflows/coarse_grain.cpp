@@ -95,6 +95,32 @@ void check_stored_frame(const cg::Frame& f, const std::string& run_file, const s
   }
 }
 
+// sift cg can sample only the frames the run stored, every output.frames_interval: the sampling
+// interval is a multiple of it. One given with --set that is not is refused; the run's own (it
+// sampled on the fly, usually far finer) becomes every frame's, and the output's case says so
+// (it recorded 0.05 and sampled every 0.1).
+void sample_stored_frames(Case& c, const std::vector<std::string>& sets, const std::string& run_file,
+                          bool quiet) {
+  const double every = c.output.frames_interval;
+  if (!(every > 0.0)) return;  // no frames: refused below
+  const double ratio = c.cg.sample_interval / every;
+  const double whole = std::max(1.0, std::round(ratio));
+  if (std::abs(ratio - whole) <= 1e-9 * whole) return;
+  const auto user = [&](double t) { return c.units.to_user(t, Dim::time); };
+  for (const auto& s : sets)
+    if (s.rfind("cg.sample_interval=", 0) == 0)
+      throw ConfigError("--set", 0, "cg.sample_interval", fmt::format("{:g}", user(c.cg.sample_interval)),
+                        fmt::format("{} stored a frame every {:g}: sift cg samples only those",
+                                    run_file, user(every)),
+                        fmt::format("a multiple of {:g}", user(every)));
+  const double effective = every * std::max(1.0, std::ceil(ratio - 1e-9));
+  if (!quiet)
+    fmt::print(stderr, "sift cg: {} sampled every {:g} on the fly and stored a frame every {:g}: "
+                       "sampling every {:g} (cg.sample_interval in the output's case)\n",
+               run_file, user(c.cg.sample_interval), user(every), user(effective));
+  c.cg.sample_interval = effective;
+}
+
 }  // namespace
 
 CgResult coarse_grain_stored(const std::string& run_file, const std::vector<std::string>& sets,
@@ -113,8 +139,8 @@ CgResult coarse_grain_stored(const std::string& run_file, const std::vector<std:
   const h5::Group src = in.root();
   if (!src.has_attr("case_toml"))
     throw IoError(run_file, "/", "not a sift run file (no case_toml attribute)");
-  const Case c =
-      read_stored_case_text(upgraded_case_text(src.attr_string("case_toml")), run_file, sets);
+  Case c = read_stored_case_text(upgraded_case_text(src.attr_string("case_toml")), run_file, sets);
+  sample_stored_frames(c, sets, run_file, o.quiet);
   const auto names = frame_names(src);
   if (names.empty())
     throw IoError(run_file, "/dem/frames", "no stored frames (run with output.frames_interval > 0)");

@@ -226,8 +226,16 @@ TEST_CASE("sift cg refuses run files it would coarse-grain wrongly", "[cli][host
     const auto r = run_sift("cg " + (dir / "good.h5").string() + o);
     INFO(r.output);
     REQUIRE(r.status == 0);
-    fs::remove(dir / "out.h5");
+    // The run's own interval (0.01, finer than its frames) is recorded as what sift cg did:
+    // every stored frame, 0.02 (it said 0.01).
+    sift::h5::File f((dir / "out.h5").string(), sift::h5::File::Mode::read_only);
+    CHECK(has(f.root().attr_string("case_toml"), "sample_interval = 0.02\n"));
   }
+  fs::remove(dir / "out.h5");
+  // One that is no multiple of the frames' is refused (it recorded 0.03 and sampled unevenly).
+  require_refused(run_sift("cg " + (dir / "good.h5").string() + o + " --set cg.sample_interval=0.03"),
+                  "key 'cg.sample_interval' = 0.03: " + (dir / "good.h5").string() +
+                      " stored a frame every 0.02: sift cg samples only those (allowed: a multiple of 0.02)");
 
   // Frames that stop at t = 1: later windows get no sample (their fits silently vanished).
   write_run(dir / "short.h5", 1.0);
