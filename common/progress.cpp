@@ -63,6 +63,12 @@ void Progress::finish() {
   active_ = false;
 }
 
+void Progress::finish_at_last() {
+  if (!active_) return;
+  if (style_ != Style::quiet) print(t_last_, true);
+  active_ = false;
+}
+
 void Progress::stop(const std::string& why) {
   if (!active_) return;
   if (style_ != Style::quiet) print(t_last_, true, why.empty() ? "stopped" : why);

@@ -26,6 +26,8 @@ class Progress {
   void update(double t);
   // Ends the phase that reached t_end; on a terminal the status line is replaced by a summary.
   void finish();
+  // Ends a phase whose t_end was a bound, done at the last update (a fit's solves).
+  void finish_at_last();
   // Ends a phase that did not reach t_end (a failure, a signal): "PHASE: stopped at t = T (why)".
   // A Progress destroyed while a phase is active (an exception unwinding) does the same, so a
   // failed run never reads "done".

@@ -62,7 +62,8 @@ std::vector<double> normalised_profile(const cg::CgFields& f, const fit::FlowDep
   return out;
 }
 
-Analysis analyse(const Case& c, const std::vector<cg::CgWindowResult>& windows, double g_normal) {
+Analysis analyse(const Case& c, const std::vector<cg::CgWindowResult>& windows, double g_normal,
+                 Progress* progress) {
   Analysis a;
   std::vector<const cg::CgWindowResult*> transient;
   for (const auto& w : windows) {
@@ -156,7 +157,7 @@ Analysis analyse(const Case& c, const std::vector<cg::CgWindowResult>& windows, 
     times.push_back(cmp.t[k] - cmp.t[0]);
     target.insert(target.end(), dem[k].begin(), dem[k].end());
   }
-  const PdeFit pf = fit_pde(c, cmp.h, dem.front(), times, target, pde_fit_start(a.q));
+  const PdeFit pf = fit_pde(c, cmp.h, dem.front(), times, target, pde_fit_start(a.q), progress);
   a.q.q_pde = pf.q;
   a.q.D_pde = pf.D;
   a.q.q_pde_se = pf.q_se;

@@ -54,6 +54,7 @@ struct PdeFitData {
   LogBox ln_q, ln_D;
   double step;                        // of the central differences, in ln q and ln D
   int solves = 0;
+  Progress* progress = nullptr;
 };
 
 // The residual at x; false where the PDE solve fails (a solver error, its step limit).
@@ -61,6 +62,7 @@ bool evaluate(const gsl_vector* x, PdeFitData* d, gsl_vector* f) {
   const double q = std::exp(d->ln_q.value(gsl_vector_get(x, 0)));
   const double D = std::exp(d->ln_D.value(gsl_vector_get(x, 1)));
   ++d->solves;
+  if (d->progress) d->progress->update(d->solves);
   try {
     const auto sol = continuum::solve(seeded_pde(*d->c, q, D, d->h, *d->phi0, *d->times));
     const auto rows = pde_rows(sol, compare_cells);
@@ -136,8 +138,11 @@ struct GslMatrixFree {
 
 }  // namespace
 
+int max_pde_fit_solves() { return 5 + static_cast<int>(pde_fit_iterations) * (4 + 16); }
+
 PdeFit fit_pde(const Case& c, double h, const std::vector<double>& phi0,
-               const std::vector<double>& times, const std::vector<double>& target, double q0) {
+               const std::vector<double>& times, const std::vector<double>& target, double q0,
+               Progress* progress) {
   PdeFit out;
   const std::size_t n = target.size(), p = 2;
   if (n <= p || !(q0 > 0) || times.empty() || !(times.front() > 0)) return out;
@@ -149,7 +154,14 @@ PdeFit fit_pde(const Case& c, double h, const std::vector<double>& phi0,
   const LogBox ln_q{std::log(1e-3 * h / T), std::log(20.0 * h / t1)};
   const LogBox ln_D{std::log(1e-6 * h * h / T), std::log(20.0 * h * h / t1)};
   PdeFitData data{&c, h, &phi0, &times, &target, ln_q, ln_D,
-                  std::max(pde_fit_min_step, std::sqrt(c.pde.rtol))};
+                  std::max(pde_fit_min_step, std::sqrt(c.pde.rtol)), 0, progress};
+  // Shown because a fine pde.cells grid makes each solve slow (100 000 cells: minutes in all);
+  // the count is an upper bound, and so is the ETA.
+  if (progress) progress->begin("pde fit", 0, max_pde_fit_solves(), " PDE solves");
+  struct Finish {
+    Progress* p;
+    ~Finish() { if (p) p->finish_at_last(); }
+  } finish{progress};
   gsl_multifit_nlinear_fdf fdf{};
   fdf.f = pde_residual;
   fdf.df = pde_jacobian;

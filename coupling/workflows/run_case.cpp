@@ -495,7 +495,8 @@ CaseResult run_case(const Case& c, const RunCaseOptions& o) {
   write_cg_group(root, c.cg, c.units, windows);
   out.flush();
   stop_if_signalled("the coarse-graining's output");
-  const Analysis a = analyse(c, windows, dem::gravity_normal(c.dem.angle_deg));
+  Progress analysis_progress(Progress::detect_style(o.quiet));
+  const Analysis a = analyse(c, windows, dem::gravity_normal(c.dem.angle_deg), &analysis_progress);
   stop_if_signalled("the analysis");
   write_fit_group(root, c, a);
   if (a.comparison) {

@@ -27,6 +27,11 @@ TEST_CASE("progress: counted phases print n/N with their unit, time phases t = "
     p.finish();
     p.begin("dem", 0, 600);
     p.update(150);
+    p.finish();
+    // A count whose end is only a bound (a fit's solves) ends where it got to.
+    p.begin("pde fit", 0, 805, " PDE solves");
+    p.update(81);
+    p.finish_at_last();
   }
   std::rewind(f);
   std::string text(4096, '\0');
@@ -37,6 +42,7 @@ TEST_CASE("progress: counted phases print n/N with their unit, time phases t = "
   CHECK(text.find("sweep: done, 15 runs in") != std::string::npos);
   CHECK(text.find("dem: t = 150/600 (25.0%)") != std::string::npos);
   CHECK(text.find("ETA") != std::string::npos);
+  CHECK(text.find("pde fit: done, 81 PDE solves in") != std::string::npos);
 }
 
 // A phase that ends early (an exception unwinding, a signal) must not read "done" (issue: a run

@@ -22,6 +22,7 @@
 
 #include "sift/continuum/solve.hpp"
 #include "sift/coupling/case/case.hpp"
+#include "sift/progress.hpp"
 #include "sift/cg/accumulator.hpp"
 #include "sift/coupling/pipeline/flow_state.hpp"
 #include "sift/coupling/pipeline/seeded_comparison.hpp"
@@ -60,7 +61,9 @@ struct Analysis {
 };
 
 // windows: the accumulator's results (transient then steady). g_normal = g cos(theta).
-Analysis analyse(const Case& c, const std::vector<cg::CgWindowResult>& windows, double g_normal);
+// progress (optional) shows the PDE fit's solves, the analysis's long part.
+Analysis analyse(const Case& c, const std::vector<cg::CgWindowResult>& windows, double g_normal,
+                 Progress* progress = nullptr);
 
 // The depth-normalised phi_l of one window on `cells` cell centres of [0, 1].
 std::vector<double> normalised_profile(const cg::CgFields& f, const fit::FlowDepth& d, int cells);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sift/coupling/case/case.hpp"
+#include "sift/progress.hpp"
 
 namespace sift::coupling {
 
@@ -29,7 +30,12 @@ struct PdeFit {
 // and D to [1e-6 h^2 / T, 20 h^2 / t1] (t1, T: the first and last of `times`). Returns all NaN
 // when there is too little data or the start's solve fails; a failed solve later leaves the
 // last accepted position, not converged.
+// progress (optional): a phase "pde fit" counting the solves, up to max_pde_fit_solves.
 PdeFit fit_pde(const Case& c, double h, const std::vector<double>& phi0,
-               const std::vector<double>& times, const std::vector<double>& target, double q0);
+               const std::vector<double>& times, const std::vector<double>& target, double q0,
+               Progress* progress = nullptr);
+// The most solves a fit can make: the start's residual and Jacobian (5), then per iteration a
+// Jacobian (4) and GSL's trust region's trial steps (at most 16).
+int max_pde_fit_solves();
 
 }  // namespace sift::coupling
