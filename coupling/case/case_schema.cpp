@@ -160,14 +160,12 @@ KeySpec integer(std::string key, std::function<Int&(Case&)> ref, long long lo, l
   KeySpec s;
   s.key = std::move(key);
   s.type = "integer";
-  s.allowed = hi == std::numeric_limits<std::int32_t>::max() ? fmt::format(">= {}", lo)
-                                                     : fmt::format("[{}, {}]", lo, hi);
+  s.allowed = fmt::format("[{}, {}]", lo, hi);
   s.doc = std::move(doc);
   s.set = [ref, lo, hi, key = s.key, allowed = s.allowed](Case& c, const toml::node& node,
                                                                const SourceRef& src) {
     auto v = node.value_exact<std::int64_t>();
     if (!v) fail(key, src, node, "expected an integer", allowed);
-    // ">= lo" hides the upper end where it is the 32-bit limit: name it when it is passed.
     if (*v > hi) fail(key, src, node, fmt::format("out of range (at most {})", hi), allowed);
     if (*v < lo) fail(key, src, node, "out of range", allowed);
     ref(c) = static_cast<Int>(*v);

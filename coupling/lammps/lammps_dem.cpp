@@ -197,9 +197,9 @@ DemRecord run_dem(const Case& c, const RunOptions& o, cg::CgAccumulator& acc,
       if (o.stop && *o.stop) {
         progress.stop("interrupted");
         throw Interrupted(t_at, at.step, -1,
-                          fmt::format("interrupted by signal {}; checkpoint {} is at t = {:.6g}{}, "
-                                      "continue with --resume",
-                                      o.stop->load(), o.checkpoint, t_at, time_unit),
+                          fmt::format("interrupted by signal {}; checkpoint {} is at t = {:.6g}{}, {}",
+                                      o.stop->load(), o.checkpoint, t_at, time_unit,
+                                      o.how_to_continue),
                           time_unit);
       }
       if (rc != 0) {

@@ -38,6 +38,7 @@ RunOutcome run_point(const Point& p, const std::string& out_dir, int rank, bool 
   ro.force = true;
   ro.start_over = fmt::format("start this run over by removing {} and {} (sift sweep has no --force)",
                               checkpoint_path(out), out + ".partial");
+  ro.how_to_continue = "start the sweep again to continue";
   o.resumed = ro.resume;
   const std::string log_path = (fs::path(out_dir) / (p.name + ".log")).string();
   std::FILE* log = std::fopen(log_path.c_str(), "a");

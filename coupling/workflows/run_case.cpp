@@ -333,9 +333,8 @@ DemRecord run_sift_dem(const Case& c, const RunCaseOptions& o, RunFile& out, cg:
           if (signals.signal()) {
             progress.stop("interrupted");
             throw Interrupted(c.units.to_user(t, Dim::time), engine.step_count(), -1,
-                              fmt::format("interrupted by signal {}; checkpoint {} written, "
-                                          "continue with --resume",
-                                          signals.signal(), ckpt),
+                              fmt::format("interrupted by signal {}; checkpoint {} written, {}",
+                                          signals.signal(), ckpt, o.how_to_continue),
                               time_unit(c));
           }
         }
@@ -452,6 +451,7 @@ CaseResult run_case(const Case& c, const RunCaseOptions& o) {
     lo.work_dir = lammps::work_dir_for(o.output);
     lo.checkpoint = ckpt;
     lo.run_id = out.run_id();
+    lo.how_to_continue = o.how_to_continue;
     if (o.resume) {
       std::string stored_case;
       read_checkpoint_file(ckpt, &stored_case, [](const h5::Group&) {}, o.start_over);
@@ -487,8 +487,8 @@ CaseResult run_case(const Case& c, const RunCaseOptions& o) {
     if (!signals.signal()) return;
     throw Interrupted(c.units.to_user(c.dem.t_end, Dim::time), rec.steps, -1,
                       fmt::format("interrupted by signal {} during {}; the DEM is complete and "
-                                  "its checkpoint {} written: --resume redoes the analysis",
-                                  signals.signal(), during, ckpt),
+                                  "its checkpoint {} written: {} (that redoes the analysis)",
+                                  signals.signal(), during, ckpt, o.how_to_continue),
                       time_unit(c));
   };
   const auto& windows = acc.results();

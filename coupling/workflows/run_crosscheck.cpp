@@ -2,10 +2,13 @@
 
 #include <fmt/core.h>
 
+#include <cstdint>
 #include <filesystem>
+#include <limits>
 
 #include "sift/coupling/case/case_reader.hpp"
 #include "sift/coupling/crosscheck/run_summary.hpp"
+#include "sift/coupling/io/checkpoint.hpp"
 #include "sift/coupling/io/plot_script.hpp"
 #include "sift/coupling/io/run_file.hpp"
 #include "sift/coupling/io/text_file.hpp"
@@ -18,6 +21,9 @@ namespace sift::coupling {
 namespace {
 
 namespace fs = std::filesystem;
+
+// The largest dem.seed the case schema takes (32-bit, as LAMMPS's random seeds).
+constexpr std::uint64_t max_seed = std::numeric_limits<std::int32_t>::max();
 
 // A run of the crosscheck's folder is reused when complete and made from the same case (threads
 // aside; a crosscheck started again continues where it stopped); one from another case is refused.
@@ -38,10 +44,23 @@ bool reusable(const std::string& path, const Case& c) {
 
 CrosscheckResult run_crosscheck(const CrosscheckOptions& o) {
   if (o.seeds < 1) throw ConfigError("--seeds", 0, "--seeds", std::to_string(o.seeds), "no runs", ">= 1");
+  // The engines and seeds are the crosscheck's own: a --set-lammps dem.engine="sift" compared
+  // sift with itself under the label "lammps" and reported agreement, and a --set-lammps
+  // dem.seed ran one seed N times.
+  for (const auto* sets : {&o.sets, &o.lammps_sets})
+    for (const std::string& s : *sets) {
+      const std::string key = s.substr(0, s.find('='));
+      const bool lammps_side = sets == &o.lammps_sets;
+      if (key == "dem.engine" || (lammps_side && key == "dem.seed"))
+        throw ConfigError(lammps_side ? "--set-lammps" : "--set", 0, key, s.substr(key.size() + 1),
+                          key == "dem.engine" ? "crosscheck runs both engines itself"
+                                              : "crosscheck gives both engines the same seeds",
+                          key == "dem.engine" ? "a case key other than dem.engine"
+                                              : "dem.seed with --set (both engines), and --seeds");
+    }
   const std::string dir = o.output_dir.empty()
                               ? fs::path(o.case_path).stem().string() + "_crosscheck"
                               : o.output_dir;
-  fs::create_directories(dir);
   // Every run's case is read (and refused, exit 2) before any run starts.
   struct Planned {
     std::string engine, path;
@@ -49,7 +68,13 @@ CrosscheckResult run_crosscheck(const CrosscheckOptions& o) {
   };
   std::vector<Planned> plan;
   const Case base = read_case(o.case_path, o.sets);
+  if (base.dem.seed + static_cast<std::uint64_t>(o.seeds - 1) > max_seed)
+    throw ConfigError("--seeds", 0, "--seeds", std::to_string(o.seeds),
+                      fmt::format("dem.seed = {} and {} seeds go past the largest seed, {}",
+                                  base.dem.seed, o.seeds, max_seed),
+                      fmt::format("dem.seed + --seeds - 1 <= {}", max_seed));
   lammps::require_lmp();
+  fs::create_directories(dir);
   for (int k = 0; k < o.seeds; ++k) {
     const auto seed = base.dem.seed + static_cast<std::uint64_t>(k);
     for (const char* engine : {"sift", "lammps"}) {
@@ -77,7 +102,13 @@ CrosscheckResult run_crosscheck(const CrosscheckOptions& o) {
       write_text_file(log, "");
       RunCaseOptions ro;
       ro.output = p.path;
-      ro.force = true;  // a .partial of an interrupted attempt is started over
+      // An attempt interrupted after a checkpoint continues from it (as a sweep's runs do); one
+      // that never got that far starts again.
+      ro.resume = fs::exists(checkpoint_path(p.path)) && fs::exists(p.path + ".partial");
+      ro.force = true;
+      ro.start_over = fmt::format("start this run over by removing {} and {}",
+                                  checkpoint_path(p.path), p.path + ".partial");
+      ro.how_to_continue = "start the crosscheck again to continue";
       ro.quiet = o.quiet;
       ro.plots = false;
       ro.ranks = p.engine == "lammps" ? o.ranks : 0;

@@ -139,6 +139,18 @@ TEST_CASE("a --set value is one line, a key is set once, and an unknown command 
   require_refused(run_sift("crosscheck " + case_path("crosscheck.toml") +
                            " --set-lammps dem.friction=0.3 --set-lammps dem.friction=0.4"),
                   "--set-lammps: key 'dem.friction' = 0.4: given twice");
+  // The engines and seeds are crosscheck's: dem.engine="sift" on the LAMMPS side compared sift
+  // with itself and reported agreement; a LAMMPS-side seed ran one seed --seeds times.
+  const std::string xc = "crosscheck " + case_path("crosscheck.toml") + " -o /nonexistent/xc";
+  require_refused(run_sift(xc + " --set-lammps 'dem.engine=\"sift\"'"),
+                  "--set-lammps: key 'dem.engine' = \"sift\": crosscheck runs both engines itself");
+  require_refused(run_sift(xc + " --set 'dem.engine=\"lammps\"'"),
+                  "--set: key 'dem.engine' = \"lammps\": crosscheck runs both engines itself");
+  require_refused(run_sift(xc + " --set-lammps dem.seed=1 --seeds 3"),
+                  "--set-lammps: key 'dem.seed' = 1: crosscheck gives both engines the same seeds");
+  // The last seed past the schema's bound named a --set the user never gave.
+  require_refused(run_sift(xc + " --set dem.seed=2147483647 --seeds 2"),
+                  "--seeds: key '--seeds' = 2: dem.seed = 2147483647 and 2 seeds go past the largest seed");
   const auto r = run_sift("frobnicate");
   require_refused(r, "unknown command 'frobnicate'");
   CHECK(r.output.find("run, pde, check, cg, crosscheck, sweep") != std::string::npos);

@@ -21,6 +21,7 @@ struct RunOptions {
   std::string work_dir;    // data file, decks, logs, dumps and restart files
   std::string checkpoint;  // NAME.ckpt.h5
   std::string run_id;      // the run file's, written into each checkpoint (RunFile::run_id)
+  std::string how_to_continue = "continue with --resume";  // said after an interrupt
   const std::atomic<int>* stop = nullptr;  // set by SIGINT/SIGTERM
 };
 

@@ -17,6 +17,8 @@ struct RunCaseOptions : OutputOptions {
   // How this caller starts an interrupted run over, for the messages that refuse to resume it
   // (a changed case, a corrupted checkpoint): sift run's --force; a sweep names the point's files.
   std::string start_over = "start over with --force instead of --resume";
+  // How this caller continues an interrupted run, for the message of an interrupt.
+  std::string how_to_continue = "continue with --resume";
 };
 
 struct CaseResult {
