@@ -21,9 +21,11 @@ namespace {
   throw ConfigError(file, static_cast<int>(line), "", "", what, allowed);
 }
 
-std::uint64_t pair_key(long a, long b) {
-  const auto lo = static_cast<std::uint64_t>(std::min(a, b)) & 0xffffffffu;
-  const auto hi = static_cast<std::uint64_t>(std::max(a, b)) & 0xffffffffu;
+// Of the frame's indices (not the file's ids, which LAMMPS keeps in 64 bits: masked to 32, two
+// ids 2^32 apart were one pair, and a real contact was dropped as "the other orientation").
+std::uint64_t pair_key(int a, int b) {
+  const auto lo = static_cast<std::uint64_t>(static_cast<std::uint32_t>(std::min(a, b)));
+  const auto hi = static_cast<std::uint64_t>(static_cast<std::uint32_t>(std::max(a, b)));
   return (hi << 32) | lo;
 }
 
@@ -120,7 +122,7 @@ cg::Frame to_frame(const RawFrame& raw, const InteropConfig& io, const Eigen::Ve
             fmt::format("contact names particle {}, not in the frame", c.id_j),
             "ids of the particle file's frame at the same time");
       out.j = jj->second;
-      if (!seen.insert(pair_key(c.id_i, c.id_j)).second) continue;  // the other orientation
+      if (!seen.insert(pair_key(out.i, out.j)).second) continue;  // the other orientation
     }
     if (c.has_point) {
       out.point = c.point * L;

@@ -310,3 +310,35 @@ TEST_CASE("interop: unknown species and truncated frames name the file and line"
           std::string::npos);
   }
 }
+
+TEST_CASE("interop: particle ids past 32 bits keep every contact", "[interop]") {
+  // LAMMPS ids are 64-bit: ids 5 and 5 + 2^32 once made one "pair" with particle 1, and the
+  // second contact was dropped as the first one's other orientation.
+  RawFrame raw;
+  raw.lo = Eigen::Vector3d(0, 0, 0);
+  raw.hi = Eigen::Vector3d(10, 10, 10);
+  const long far = 5 + (1L << 32);
+  const Eigen::Vector3d at[3] = {{5, 5, 5}, {5.9, 5, 5}, {5, 5.9, 5}};
+  const long ids[3] = {1, 5, far};
+  for (int k = 0; k < 3; ++k) {
+    RawParticle p;
+    p.id = ids[k];
+    p.species = 1;
+    p.position = at[k];
+    p.radius = 0.5;
+    p.line = k + 1;
+    raw.particles.push_back(p);
+  }
+  for (long j : {5L, far}) {
+    RawContact c;
+    c.id_i = 1;
+    c.id_j = j;
+    c.force = Eigen::Vector3d(1, 0, 0);
+    c.branch = at[0] - at[j == 5 ? 1 : 2];
+    c.line = static_cast<long>(raw.contacts.size()) + 1;
+    raw.contacts.push_back(c);
+  }
+  const Frame f = to_frame(raw, lammps_config(), g_dir);
+  REQUIRE(f.contacts.size() == 2);
+  CHECK(f.contacts[0].j != f.contacts[1].j);
+}
