@@ -1,7 +1,7 @@
 #include "sift/coupling/lammps/lammps_process.hpp"
 
 #include <fcntl.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -107,12 +107,6 @@ int run_process(const std::vector<std::string>& argv, const std::string& dir,
                 const std::string& output, const std::atomic<int>* stop) {
   const auto exe = find_on_path(argv.at(0));
   if (!exe) throw std::runtime_error("cannot find " + argv[0] + " on PATH");
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, output.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
   // The child works in `dir`: restart and dump names in the deck are relative to it.
   const std::string cd_script = "cd \"$0\" && exec \"$@\"";
   std::vector<std::string> full = {"/bin/sh", "-c", cd_script, dir, *exe};
@@ -120,16 +114,27 @@ int run_process(const std::vector<std::string>& argv, const std::string& dir,
   std::vector<char*> args;
   for (auto& a : full) args.push_back(a.data());
   args.push_back(nullptr);
-  // Its own process group: a stop is sent to LAMMPS and its launcher alike, never to sift.
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
-  posix_spawnattr_setpgroup(&attr, 0);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, "/bin/sh", &fa, &attr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  posix_spawnattr_destroy(&attr);
-  if (rc != 0) throw std::runtime_error(std::string("cannot start /bin/sh: ") + std::strerror(rc));
+  // Forked by hand (posix_spawn cannot do the second point): the child gets its own process
+  // group, so that a stop is sent to LAMMPS and its launcher alike and never to sift; and it is
+  // sent SIGTERM when sift dies (PR_SET_PDEATHSIG, kept across exec): a sift killed outright
+  // left lmp running and writing into the work folder. Only async-signal-safe calls after fork
+  // (sift has OpenMP threads).
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error(std::string("cannot fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != parent) ::_exit(127);  // sift died before the line above
+    const int in = ::open("/dev/null", O_RDONLY);
+    const int out = ::open(output.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (in < 0 || out < 0 || ::dup2(in, STDIN_FILENO) < 0 || ::dup2(out, STDOUT_FILENO) < 0 ||
+        ::dup2(out, STDERR_FILENO) < 0)
+      ::_exit(126);
+    ::execve("/bin/sh", args.data(), environ);
+    ::_exit(127);
+  }
+  ::setpgid(pid, pid);  // also here, so that a stop before the child ran reaches its group
   // Polled, not blocking: a stop request (SIGINT/SIGTERM to sift) is passed on to the child.
   // SIGTERM first, SIGKILL if it is still there 20 s later.
   int status = 0;

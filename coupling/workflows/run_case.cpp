@@ -459,6 +459,9 @@ CaseResult run_case(const Case& c, const RunCaseOptions& o) {
     }
     SignalGuard signals;
     lo.stop = &g_signal;
+    // On disk before LAMMPS runs (it never writes the .partial): a sift killed outright then
+    // leaves a .partial that --resume can open beside the checkpoint, not a 96-byte stub.
+    out.flush();
     rec = lammps::run_dem(c, lo, acc, loop.overlap);
     write_dem_attributes(root, c, rec);
   } else {

@@ -113,10 +113,27 @@ SweepResult run_sweep(const std::string& sweep_file, const SweepOptions& o) {
     std::exception_ptr error;
     try {
       plan = read_plan(sweep_file, o.threads);
+      // A LAMMPS run starts its own MPI launcher, which fails inside an MPI rank (every run
+      // failed in MPI_Init, and the sweep then hung).
+      if (mpi.size() > 1)
+        for (const auto& p : plan.points)
+          if (p.resolved.engine == DemEngine::lammps)
+            throw ConfigError(sweep_file, 0, "dem.engine", "\"lammps\"",
+                              fmt::format("run {} uses LAMMPS, whose own MPI launcher cannot start "
+                                          "inside the sweep's {} MPI ranks",
+                                          p.name, mpi.size()),
+                              "a sweep of LAMMPS runs without mpirun (one run after another), "
+                              "or dem.engine = \"sift\" under mpirun");
       if (root) {
         fs::create_directories(dir);
         folder_lock.emplace((fs::path(dir) / "sweep").string());
         check_existing(plan, dir);
+        // An earlier sweep's summary would sit beside runs it does not describe until this one
+        // ends (or for good, if it is interrupted): gone now, written again at the end.
+        for (const char* old : {"summary.md", "summary.h5"}) {
+          std::error_code ec;
+          fs::remove(fs::path(dir) / old, ec);
+        }
       }
     } catch (const ConfigError&) {
       ok = 0;
