@@ -341,6 +341,28 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where, F
       if (!c.is_given(k))
         throw ConfigError(c.path, 0, k, "", "[dem.units] needs d_s, density and gravity together",
                           "all three keys, or none for a scaled case");
+    // Every SI output is a scaled value times a product of these scales: each must be a normal
+    // double (d_s = 1e-120 m made the mass scale underflow to 0 and every density NaN, with
+    // exit 1 and no word). Named: the key farthest from a lab-scale value.
+    const double L = c.units.length(), T = c.units.time(), M = c.units.mass();
+    const double scales[] = {L, T, M, L / T, L * L / T, M / (L * L * L), M / (L * L),
+                             M * L / (T * T), M / (L * T * T)};
+    if (!std::all_of(std::begin(scales), std::end(scales), [](double v) { return std::isnormal(v); })) {
+      const struct {
+        const char* key;
+        double value, typical;
+      } given[] = {{"dem.units.d_s", c.units.d_s, 1e-3},
+                   {"dem.units.density", c.units.density, 2.5e3},
+                   {"dem.units.gravity", c.units.gravity, 9.81}};
+      const auto* worst = std::max_element(std::begin(given), std::end(given), [](auto& a, auto& b) {
+        return std::abs(std::log10(a.value / a.typical)) < std::abs(std::log10(b.value / b.typical));
+      });
+      check.fail(worst->key,
+                 fmt::format("the unit scales overflow or underflow a double (length {:g} m, time "
+                             "{:g} s, mass {:g} kg, stress {:g} Pa)",
+                             L, T, M, M / (L * T * T)),
+                 "d_s, density and gravity whose mass, time and stress scales are normal doubles");
+    }
   }
 
   if (!c.is_given("dem.n_large"))
