@@ -96,6 +96,35 @@ cg::Frame to_frame(const RawFrame& raw, const InteropConfig& io, const Eigen::Ve
     f.mass[k] = m * M;
   }
 
+  // The scaled unit of length is the small diameter: the mapped species and the config's d_s
+  // must make it so. An SI config on a dump in LJ units gave particles of 250 d_s, and a swapped
+  // small/large map flipped the sign of B, both silently (hostile-input hunt).
+  {
+    double sum[2] = {0.0, 0.0};
+    long count[2] = {0, 0};
+    for (std::size_t k = 0; k < n; ++k)
+      if (f.species[k] == small || f.species[k] == large) {
+        sum[f.species[k]] += 2.0 * f.radius[k];
+        ++count[f.species[k]];
+      }
+    const double d_small = count[small] ? sum[small] / count[small] : 1.0;
+    if (!(d_small >= 0.5 && d_small <= 2.0))
+      bad(raw.particle_file, raw.particle_header_line,
+          fmt::format("the particles mapped to \"small\" have a mean diameter of {:.4g} d_s "
+                      "(file diameter {:.4g} against d_s = {:.4g}): the scaled unit is the small "
+                      "diameter",
+                      d_small, d_small * io.d_s, io.d_s),
+          "interop.d_s (or dem.units.d_s) in the dump's own length unit, the small particles' "
+          "diameter within a factor 2");
+    // Equal sizes are a scene (size ratio 1, tagged tracers); smaller "large" ones are a swap.
+    if (count[small] && count[large] && sum[large] / count[large] < d_small * (1.0 - 1e-9))
+      bad(raw.particle_file, raw.particle_header_line,
+          fmt::format("the particles mapped to \"large\" (mean diameter {:.4g} d_s) are smaller "
+                      "than those mapped to \"small\" ({:.4g} d_s)",
+                      sum[large] / count[large], d_small),
+          "interop.species mapping the larger particles' type to \"large\"");
+  }
+
   // Each touching pair once, whichever orientations the file lists; walls once per particle
   // and wall line (a particle may touch the base wall at one point only in a chute).
   std::unordered_set<std::uint64_t> seen;

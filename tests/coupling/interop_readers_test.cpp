@@ -342,3 +342,25 @@ TEST_CASE("interop: particle ids past 32 bits keep every contact", "[interop]") 
   REQUIRE(f.contacts.size() == 2);
   CHECK(f.contacts[0].j != f.contacts[1].j);
 }
+
+TEST_CASE("interop: the small diameter is the unit, and small and large are not swapped",
+          "[interop]") {
+  const fs::path dir = scratch("interop_sizes");
+  const Frame f0 = without_wall_contacts(random_frame(14));  // diameters 1 and 1.5 (scaled)
+  const std::string atoms = (dir / "atoms.dump").string(), pairs = (dir / "pairs.dump").string();
+  interop::testing::append_lammps_atoms(atoms, f0, 0, true);
+  interop::testing::append_lammps_contacts(pairs, f0, 0);
+  auto read = [&](const InteropConfig& io) {
+    return read_all(*open_lammps(Format::lammps, {atoms}, {pairs}, io), io, g_dir);
+  };
+  REQUIRE(read(lammps_config()).size() == 1);
+  // An SI d_s on a dump in LJ units: particles of 500 d_s (coarse-grained silently before).
+  InteropConfig si = lammps_config();
+  si.d_s = 0.002;
+  REQUIRE_THROWS_WITH(read(si), Catch::Contains("mean diameter of 500 d_s"));
+  // Small and large swapped in the map: B changed sign, silently.
+  InteropConfig swapped = lammps_config();
+  swapped.species = {{1, large}, {2, small}, {3, base}};
+  REQUIRE_THROWS_WITH(read(swapped), Catch::Contains("are smaller than those mapped to \"small\""));
+  fs::remove_all(dir);
+}
