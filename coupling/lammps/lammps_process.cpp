@@ -96,10 +96,16 @@ std::string error_from_log(const std::string& log) {
 
 std::string launcher_refusal(const std::string& output) {
   std::ifstream in(output);
-  for (std::string line; std::getline(in, line);)
+  for (std::string line; std::getline(in, line);) {
     if (line.find("mpirun has detected an attempt to run as root") != std::string::npos)
       return "mpirun (OpenMPI) refuses to run as root: set OMPI_ALLOW_RUN_AS_ROOT=1 and "
              "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 in the environment, or run sift as another user";
+    // More ranks than Open MPI counts slots (cores) on this machine.
+    if (line.find("There are not enough slots available") != std::string::npos)
+      return "mpirun (OpenMPI) has fewer slots (cores) than --ranks asks for: fewer --ranks, or "
+             "SIFT_LAMMPS_LAUNCHER=\"mpirun --oversubscribe\" to run more ranks than cores; then "
+             "continue with --resume";
+  }
   return {};
 }
 
