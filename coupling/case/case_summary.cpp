@@ -31,11 +31,13 @@ struct RunCost {
   static constexpr double step_gain = 1.78;
   static constexpr double gain_from_particles = 1100, full_gain_particles = 6000;
   static constexpr double build_penalty = 1.45;
-  // The same engine on a 2-core Zen 3 without AVX-512 (AVX2): the soft paper case took 2.1x
-  // the estimate above on one thread and 1.8x on two (runs to 4 s; the 100-s run on two threads:
-  // 1.75x). One factor per thread count, not refitted costs: the split between steps and builds
-  // was not measured there.
-  static constexpr double avx2_one_thread = 2.1, avx2_two_threads = 1.8;
+  // The same engine on a 2-core Zen 3 without AVX-512 (AVX2): the steps' and the builds' costs
+  // above times these, on one thread and on two, fitted exactly to four runs there (one thread:
+  // the quick case and the soft paper case to 4 s; two threads: the soft and the stiff paper
+  // case to 4 s) and checked against two more (docs/performance.md, "sift check's estimate on
+  // a host without AVX-512"). The builds' term carries the soft flow's extra cost per step (it
+  // is a fit, as above): half-width SIMD costs a stiff step only 1.1-1.2x.
+  static constexpr double avx2_step[2] = {1.21, 1.10}, avx2_build[2] = {4.99, 2.76};
 };
 
 // Flowing particles and the monolayer base's (about 0.7 per unit of base area).
@@ -67,9 +69,14 @@ DemWork estimated_dem_work(const Case& c, EstimateHost host) {
     step_gain = 1.0 + (RunCost::step_gain - 1.0) * ramp;
     build_factor = RunCost::build_penalty;
   }
-  w.seconds = n * (w.steps * RunCost::step_cost / step_gain +
-                   w.builds * RunCost::build_cost * build_factor);
-  if (!host.avx512) w.seconds *= d.threads > 1 ? RunCost::avx2_two_threads : RunCost::avx2_one_thread;
+  double steps_s = n * w.steps * RunCost::step_cost / step_gain;
+  double builds_s = n * w.builds * RunCost::build_cost * build_factor;
+  if (!host.avx512) {
+    const int k = d.threads > 1 ? 1 : 0;
+    steps_s *= RunCost::avx2_step[k];
+    builds_s *= RunCost::avx2_build[k];
+  }
+  w.seconds = steps_s + builds_s;
   return w;
 }
 
@@ -121,7 +128,7 @@ std::string case_summary(const Case& c, EstimateHost host) {
   const DemWork w = estimated_dem_work(c, host);
   s += fmt::format("# estimated DEM wall time: {:.3g} s on {} thread(s) ({:.4g} steps, about {:.3g} "
                    "neighbour-list builds; sift engine, at costs measured on a 2-core {} host: "
-                   "the paper scene's runs within 10%, small scenes' within 40%)\n",
+                   "the paper scene's runs within 15%, small scenes' within a factor 1.6)\n",
                    w.seconds, d.threads, w.steps, w.builds,
                    host.avx512 ? "AVX-512 (Zen 5)" : "AVX2 (Zen 3; this CPU has no AVX-512)");
   const CgWork cw = estimated_cg_work(c);

@@ -51,12 +51,12 @@ TEST_CASE("sift check estimates for the CPU class it runs on", "[case]") {
   CHECK(on_avx512.find("AVX-512 (Zen 5) host") != std::string::npos);
   CHECK(on_avx2.find("AVX2 (Zen 3; this CPU has no AVX-512) host") != std::string::npos);
   // Without AVX-512 the SIMD loops are half as wide: slower on one thread and on two, by less
-  // than the width (the loops are not all of a step).
+  // than the width on a stiff chute's steps (the loops are not all of a step).
   for (int threads : {1, 2}) {
     const auto t = chute(5000, threads, 10.0);
     const double wide = estimated_dem_work(t, {.avx512 = true}).seconds;
     const double narrow = estimated_dem_work(t, {.avx512 = false}).seconds;
-    CHECK(narrow > 1.5 * wide);
-    CHECK(narrow < 2.5 * wide);
+    CHECK(narrow > 1.05 * wide);
+    CHECK(narrow < 2.0 * wide);
   }
 }
