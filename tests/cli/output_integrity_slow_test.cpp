@@ -263,7 +263,7 @@ TEST_CASE("an interrupt during the analysis keeps the run .partial, and --resume
   INFO(said);
   CHECK(has(sh.output, "status=3"));
   CHECK(has(said, "during the analysis"));
-  CHECK(has(said, "--resume redoes the analysis"));
+  CHECK(has(said, "continue with --resume (that redoes the analysis)"));
   CHECK_FALSE(fs::exists(out));  // not committed: nothing that looks complete
   CHECK(fs::exists(out + ".partial"));
 
