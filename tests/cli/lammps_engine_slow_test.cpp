@@ -417,6 +417,50 @@ TEST_CASE("lammps engine: sift run's run file, the floor wall's forces in the ba
   fs::remove_all(dir);
 }
 
+// Processes whose working directory is `dir` (lmp runs in the run's work folder).
+int processes_in(const fs::path& dir) {
+  int n = 0;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/proc", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.empty() || !std::all_of(name.begin(), name.end(), ::isdigit)) continue;
+    std::error_code ec2;
+    const fs::path cwd = fs::read_symlink(e.path() / "cwd", ec2);
+    if (!ec2 && cwd == dir) ++n;
+  }
+  return n;
+}
+
+TEST_CASE("lammps engine: a sift killed outright takes lmp with it, and its run resumes",
+          "[slow][lammps]") {
+  const fs::path dir = scratch_dir("lammps_killed");
+  const std::string out = (dir / "k.h5").string();
+  const std::string cmd = env + "CI=true " + SIFT_EXE + " run " + case_path("quick.toml") +
+                          short_quick + "-q -o " + out;
+  const auto bg = run_command("(" + cmd + " > " + (dir / "k.out").string() + " 2>&1 & echo $! > " +
+                              (dir / "k.pid").string() + ")");
+  REQUIRE(bg.status == 0);
+  // Killed while lmp runs its second segment: the first one's checkpoint exists.
+  for (int i = 0; i < 600 && !fs::exists(dir / "k.ckpt.h5"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  REQUIRE(fs::exists(dir / "k.ckpt.h5"));
+  const fs::path work = fs::canonical(dir / "k.lammps");
+  for (int i = 0; i < 200 && processes_in(work) == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  run_command("kill -KILL $(cat " + (dir / "k.pid").string() + ")");
+  // lmp gets SIGTERM when sift dies (it ran on, writing into k.lammps/, before).
+  for (int i = 0; i < 30 && processes_in(work) > 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  CHECK(processes_in(work) == 0);
+  // The .partial was on disk before LAMMPS started (a 96-byte stub --resume could not open).
+  CHECK(fs::file_size(out + ".partial") > 1024);
+  const auto again = run_command(cmd + " --resume 2>&1");
+  INFO(again.output);
+  CHECK((again.status == 0 || again.status == 1));
+  CHECK(fs::exists(out));
+  fs::remove_all(dir);
+}
+
 TEST_CASE("sift crosscheck: the engines agree on a small chute, and the check can fail",
           "[slow][lammps][crosscheck]") {
   // Three seeds a side: one realisation of a small chute's mean velocity scatters by more than

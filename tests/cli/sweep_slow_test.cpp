@@ -101,6 +101,21 @@ TEST_CASE("mpirun -n 2 sift sweep shares the runs between ranks and summarises t
   fs::remove_all(dir);
 }
 
+TEST_CASE("mpirun -n 2 sift sweep of LAMMPS runs is refused before any run", "[slow][sweep]") {
+  // Each run's lmp died in MPI_Init inside the rank, and the sweep then hung.
+  const fs::path dir = scratch_dir("sweep_mpi_lammps");
+  const std::string sweep = write_sweep(dir, 12, "\"dem.seed\" = [1, 2]\n", "\"dem.engine\" = \"lammps\"\n");
+  const auto r = run_command(std::string("CI=true timeout 60 ") + SIFT_MPIEXEC +
+                             " --allow-run-as-root --oversubscribe -n 2 " + SIFT_EXE + " sweep " +
+                             sweep + " -o " + (dir / "out").string() + " 2>&1");
+  INFO(r.output);
+  CHECK(r.status != 0);
+  CHECK(r.status != 124);  // not a hang
+  CHECK(has(r.output, "key 'dem.engine' = \"lammps\": run 000-seed-1 uses LAMMPS"));
+  CHECK_FALSE(fs::exists(dir / "out" / "000-seed-1.h5.partial"));
+  fs::remove_all(dir);
+}
+
 TEST_CASE("a sweep interrupted midway skips complete runs and resumes the unfinished one", "[slow][sweep]") {
   const fs::path dir = scratch_dir("sweep_resume");
   const fs::path out = dir / "out";
