@@ -8,6 +8,7 @@
 #include <type_traits>
 
 #include "sift/error.hpp"
+#include "sift/fnv1a.hpp"
 
 namespace sift::h5 {
 
@@ -256,11 +257,8 @@ bool Group::exists(const std::string& name) const {
 }
 
 std::uint64_t Group::data_hash() const {
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&h](const void* p, std::size_t n) {
-    const auto* b = static_cast<const unsigned char*>(p);
-    for (std::size_t k = 0; k < n; ++k) h = (h ^ b[k]) * 1099511628211ull;
-  };
+  Fnv1a h;
+  auto mix = [&h](const void* p, std::size_t n) { h.add(p, n); };
   for (const std::string& name : children()) {
     Handle obj(H5Oopen(h_.id(), name.c_str(), H5P_DEFAULT), H5Oclose);
     if (!obj.valid()) throw IoError(file_, object(name), "cannot open");
@@ -280,7 +278,7 @@ std::uint64_t Group::data_hash() const {
       }
     }
   }
-  return h;
+  return h.value();
 }
 
 std::vector<std::string> Group::children() const {

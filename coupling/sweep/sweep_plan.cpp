@@ -14,6 +14,7 @@
 
 #include "sift/coupling/case/case_reader.hpp"
 #include "sift/error.hpp"
+#include "sift/fnv1a.hpp"
 
 namespace sift::coupling::sweep {
 
@@ -82,8 +83,9 @@ std::string label_of(const std::string& toml_value) {
   while (!s.empty() && s.back() == '_') s.pop_back();
   constexpr std::size_t longest = 32, kept = 23;
   if (s.size() > longest) {
-    std::uint64_t h = 1469598103934665603ull;  // FNV-1a of the value as written
-    for (const unsigned char ch : toml_value) h = (h ^ ch) * 1099511628211ull;
+    Fnv1a hash;  // of the value as written
+    hash.add(toml_value);
+    const std::uint64_t h = hash.value();
     s = fmt::format("{}~{:08x}", s.substr(0, kept), static_cast<std::uint32_t>(h ^ (h >> 32)));
   }
   return s.empty() ? "x" : s;

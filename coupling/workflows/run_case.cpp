@@ -174,12 +174,14 @@ void refuse_changed_case(const std::string& stored_text, const Case& c, const st
   }
 }
 
-// A resume joins the .partial's frames to the checkpoint's state: both must be one run's. Their
-// run ids must match (files from before run ids: their cases must), or the data of two runs
+// What a resume may continue, for both engines, before anything of the checkpoint is restored:
+// the .partial's frames and the checkpoint's state must be one run's, and that run this case's.
+// Their run ids must match (files from before run ids: their cases must), or the data of two runs
 // would end up in one complete-looking file (-o X and -o X.h5 share X.ckpt.h5, and --force on
-// either replaces it).
-void refuse_other_runs_checkpoint(const RunFile& out, const std::string& ckpt,
-                                  const std::string& start_over) {
+// either replaces it). The case comes before the accumulators are read, so that another case's
+// checkpoint is refused naming the keys that differ, not by an accumulator shape they change.
+void refuse_foreign_checkpoint(const RunFile& out, const std::string& ckpt, const Case& c,
+                               const std::string& start_over) {
   std::string ckpt_case, ckpt_id;
   read_checkpoint_file(ckpt, &ckpt_case, [&](const h5::Group& root) {
     if (root.has_attr("run_id")) ckpt_id = root.attr_string("run_id");
@@ -202,6 +204,7 @@ void refuse_other_runs_checkpoint(const RunFile& out, const std::string& ckpt,
                                   ? std::string("their cases differ")
                                   : fmt::format("run ids {} and {}", file_id, ckpt_id),
                               start_over));
+  refuse_changed_case(ckpt_case, c, ckpt, start_over);
 }
 
 DemRecord record_of(const dem::Engine& engine, const Case& c) {
@@ -226,11 +229,7 @@ DemRecord run_sift_dem(const Case& c, const RunCaseOptions& o, RunFile& out, cg:
   dem::Engine engine(c.dem);
   engine.set_record_contacts(true);
   if (o.resume) {
-    std::string stored_case;
-    const dem::State s = read_checkpoint(ckpt, &stored_case, [&](const h5::Group& g) {
-      // The case first (its text is read before this): another case's checkpoint is refused
-      // naming the keys that differ, not by whichever accumulator shape they change.
-      refuse_changed_case(stored_case, c, ckpt, o.start_over);
+    const dem::State s = read_checkpoint(ckpt, nullptr, [&](const h5::Group& g) {
       acc.restore(g.open_group("cg_accumulator"));
       loop.next_frame = g.attr_int64("next_frame");
       if (g.exists("peak_overlap")) loop.overlap.peak = g.read_double("peak_overlap");
@@ -433,7 +432,7 @@ CaseResult run_case(const Case& c, const RunCaseOptions& o) {
   }
   const h5::Group root = out.root();
   if (!o.resume) out.write_header(c);
-  if (o.resume) refuse_other_runs_checkpoint(out, ckpt, o.start_over);
+  if (o.resume) refuse_foreign_checkpoint(out, ckpt, c, o.start_over);
 
   cg::CgAccumulator acc(c.cg);
   LoopState loop;
@@ -452,11 +451,6 @@ CaseResult run_case(const Case& c, const RunCaseOptions& o) {
     lo.checkpoint = ckpt;
     lo.run_id = out.run_id();
     lo.how_to_continue = o.how_to_continue;
-    if (o.resume) {
-      std::string stored_case;
-      read_checkpoint_file(ckpt, &stored_case, [](const h5::Group&) {}, o.start_over);
-      refuse_changed_case(stored_case, c, ckpt, o.start_over);
-    }
     SignalGuard signals;
     lo.stop = &g_signal;
     // On disk before LAMMPS runs (it never writes the .partial): a sift killed outright then
