@@ -20,7 +20,14 @@ inline CheckpointWorkload read_checkpoint_workload(const std::string& path) {
   CheckpointWorkload w;
   std::string case_toml;
   w.state = coupling::read_checkpoint(path, &case_toml);
-  w.c = coupling::read_case_text(case_toml, path);
+  // The stored [limits] are bounds on the work of the run that wrote it, as sift run's resume
+  // treats them: an older checkpoint's lower default must not refuse its own workload.
+  w.c = coupling::read_case_text(
+      coupling::without_case_lines(case_toml,
+                                   [](std::string_view table, std::string_view) {
+                                     return table == "limits";
+                                   }),
+      path);
   const auto& u = w.c.units;
   const std::string tu = u.si ? " s" : "";
   auto time = [&](double t) { return u.to_user(t, coupling::Dim::time); };

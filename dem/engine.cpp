@@ -172,6 +172,8 @@ void Engine::set_record_contacts(bool on) {
 
 void Engine::finish_lists() {
   builder_.finish(floor_wall_, threads_, nl_);
+  packed_.resize(p_.size());
+  packed_.pack(p_, 0, static_cast<int>(p_.size()));
   const std::size_t ext = p_.size() + nl_.n_ghost();
   for (auto* v : {&p_.fx, &p_.fy, &p_.fz, &p_.tx, &p_.ty, &p_.tz}) v->resize(ext, 0.0);
   recorded_ = false;
@@ -269,8 +271,8 @@ double Engine::force_phase(int t, double spring_dt) {
   ForceView<Law> v{p_.x.data(),  p_.y.data(),  p_.z.data(),  p_.vx.data(), p_.vy.data(),
               p_.vz.data(), p_.wx.data(), p_.wy.data(), p_.wz.data(), p_.radius.data(),
               p_.species.data(), p_.fx.data(), p_.fy.data(), p_.fz.data(), p_.tx.data(),
-              p_.ty.data(), p_.tz.data(), box_.length, box_.width, spring_dt, &table_,
-              params_.lever_arm == LeverArm::lammps ? 0.0 : 1.0};
+              p_.ty.data(), p_.tz.data(), packed_.data(), box_.length, box_.width, spring_dt,
+              &table_, params_.lever_arm == LeverArm::lammps ? 0.0 : 1.0};
   SlotRecord rec{rec_fx_.data(), rec_fy_.data(), rec_fz_.data(), rec_on_.data()};
   SlotRecord brec{brec_fx_.data(), brec_fy_.data(), brec_fz_.data(), brec_on_.data()};
   SlotRecord wrec{wrec_fx_.data(), wrec_fy_.data(), wrec_fz_.data(), wrec_on_.data()};
@@ -285,12 +287,13 @@ double Engine::force_phase(int t, double spring_dt) {
   }
   for (int g = n + nl_.ghost_part[t]; g < n + nl_.ghost_part[t + 1]; ++g)
     v.fx[g] = v.fy[g] = v.fz[g] = v.tx[g] = v.ty[g] = v.tz[g] = 0.0;
-  double w = contact_rows<Law, Record, true>(v, b, e, nl_.row.data(), nl_.j.data(),
-                                             nl_.write.data(), nl_.xi_x.data(), nl_.xi_y.data(),
-                                             nl_.xi_z.data(), rec);
+  double w = contact_rows<Law, Record, true>(v, b, e, nl_.row.data(), nl_.owner.data(),
+                                             nl_.j.data(), nl_.write.data(), nl_.xi_x.data(),
+                                             nl_.xi_y.data(), nl_.xi_z.data(), rec);
   w = std::max(w, contact_rows<Law, Record, false>(v, b, e, nl_.base_row.data(),
-                                                   nl_.base_j.data(), nullptr, nl_.bxi_x.data(),
-                                                   nl_.bxi_y.data(), nl_.bxi_z.data(), brec));
+                                                   nl_.base_owner.data(), nl_.base_j.data(),
+                                                   nullptr, nl_.bxi_x.data(), nl_.bxi_y.data(),
+                                                   nl_.bxi_z.data(), brec));
   w = std::max(w, wall_contacts<Law, Record>(v, nl_.wall.data(), nl_.wall_part[t],
                                              nl_.wall_part[t + 1], wxi_x_.data(), wxi_y_.data(),
                                              wxi_z_.data(), wrec));
@@ -484,6 +487,7 @@ void Engine::advance_impl(long long n) {
       const double tau = static_cast<double>(step - bound.step) * dt_;
       moved[t] = kick_drift(p_, xr_.data(), yr_.data(), zr_.data(), ur_.data(), vr_.data(), tau,
                             nl_.part[t], nl_.part[t + 1], h, dt_);
+      packed_.pack(p_, nl_.part[t], nl_.part[t + 1]);
       barrier.arrive_and_wait();
       double worst = 0.0;
       for (double m : moved) worst = std::max(worst, m);  // +inf: a non-finite state

@@ -181,6 +181,13 @@ void NeighborBuilder::finish(bool floor_wall, int threads, NeighborList& out) {
     out.base_j.insert(out.base_j.end(), r.base_j.begin(), r.base_j.end());
   }
   const std::size_t ns = out.j.size(), nb = out.base_j.size();
+  out.owner.resize(ns);
+  out.base_owner.resize(nb);
+  for (int i = 0; i < nf; ++i) {
+    std::fill(out.owner.begin() + out.row[i], out.owner.begin() + out.row[i + 1], i);
+    std::fill(out.base_owner.begin() + out.base_row[i],
+              out.base_owner.begin() + out.base_row[i + 1], i);
+  }
   out.xi_x.assign(ns, 0.0);
   out.xi_y.assign(ns, 0.0);
   out.xi_z.assign(ns, 0.0);

@@ -16,6 +16,7 @@
 #include "sift/dem/contact/pair_table.hpp"
 #include "sift/dem/dem_params.hpp"
 #include "sift/dem/failure/overlap_watch.hpp"
+#include "sift/dem/force/packed_positions.hpp"
 #include "sift/dem/neighbor/flow_reference.hpp"
 #include "sift/dem/neighbor/neighbor_list.hpp"
 #include "sift/dem/neighbor/spring_store.hpp"
@@ -184,6 +185,7 @@ class Engine {
   int threads_ = 1;
 
   Particles p_;
+  PackedPositions packed_;  // p_'s x, y, z, radius per particle, for the pair loop
   NeighborList nl_;
   NeighborBuilder builder_;
   SpringStore pending_springs_;  // springs by id across a rebuild

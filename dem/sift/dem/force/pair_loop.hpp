@@ -22,6 +22,7 @@ struct ForceView {
   const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *a;
   const int* s;
   double *fx, *fy, *fz, *tx, *ty, *tz;  // extended by the ghost entries
+  const double* p4;  // x, y, z, a packed per particle
   double length, width;
   double dt;  // the time the tangential springs advance by: the step, or 0 outside a step
   const PairTable<typename Law::Params>* table;
@@ -36,7 +37,8 @@ struct SlotRecord {
   unsigned char* on;
 };
 
-// Contact forces of rows [begin, end) against the partners in (row, j, write, xi). With
+// Contact forces of rows [begin, end) against the partners in (row, owner, j, write, xi); owner[k]
+// is the row of slot k. With
 // Reaction, the partner's force and torque go to write[k]; without, the partner is a fixed base
 // particle (v = w = 0) and nothing is written for it. Returns the largest overlap relative to
 // the smaller diameter, max delta / (2 min(a_i, a_j)) (-inf without contacts).
@@ -47,11 +49,9 @@ struct SlotRecord {
 // as one SIMD loop on contiguous arrays (gathers only, no stores through indices); (3) a scalar
 // pass stores the springs and adds forces and torques to both particles. The order of every sum is fixed.
 template <class Law, bool Record, bool Reaction>
-double contact_rows(const ForceView<Law>& v, int begin, int end, const int* row, const int* pj,
-                    const int* write, double* xi_x, double* xi_y, double* xi_z, SlotRecord rec) {
-  const double* __restrict x = v.x;
-  const double* __restrict y = v.y;
-  const double* __restrict z = v.z;
+double contact_rows(const ForceView<Law>& v, int begin, int end, const int* row, const int* owner,
+                    const int* pj, const int* write, double* xi_x, double* xi_y, double* xi_z,
+                    SlotRecord rec) {
   const double* __restrict vx = v.vx;
   const double* __restrict vy = v.vy;
   const double* __restrict vz = v.vz;
@@ -70,7 +70,7 @@ double contact_rows(const ForceView<Law>& v, int begin, int end, const int* row,
   const typename Law::Params* __restrict params = v.table->data();
   const double L = v.length, W = v.width, dt = v.dt, vlo = 0.5 * v.velocity_lever_overlap;
 
-  const TouchingInputs in{x, y, z, a, s, L, W};
+  const TouchingInputs in{v.p4, s, L, W};
   ContactBatch b;
   const int* __restrict ci = b.i;
   const int* __restrict cj = b.j;
@@ -90,11 +90,13 @@ double contact_rows(const ForceView<Law>& v, int begin, int end, const int* row,
 
   int i = begin;
   while (i < end) {
-    // Pass 1: fill the batch with the touching contacts of whole rows.
+    // Pass 1: fill the batch with the touching contacts of whole rows, at most `batch` slots.
     b.n = 0;
-    for (; i < end && b.n + max_row <= batch; ++i)
-      append_touching(in, i, row[i], row[i + 1], pj, xi_x, xi_y, xi_z,
-                      Record ? rec.on : nullptr, b);
+    const int k0 = row[i];
+    int last = i + 1;  // one row always fits: max_row <= batch
+    while (last < end && row[last + 1] - k0 <= batch) ++last;
+    append_touching(in, k0, row[last], owner, pj, xi_x, xi_y, xi_z, Record ? rec.on : nullptr, b);
+    i = last;
     const int n = b.n;
 
     // Pass 2: the law over the batch.

@@ -29,11 +29,13 @@ inline constexpr int max_row = 96;
 struct NeighborList {
   // Flowing-flowing half list.
   std::vector<int> row;         // n_flow + 1
+  std::vector<int> owner;       // per slot: its row (the pair loop sweeps slots of many rows)
   std::vector<int> j;           // partner, internal index
   std::vector<int> write;       // where the partner's reaction goes: j, or n_total + ghost
   std::vector<double> xi_x, xi_y, xi_z;
   // Flowing-base list.
   std::vector<int> base_row;    // n_flow + 1
+  std::vector<int> base_owner;
   std::vector<int> base_j;
   std::vector<double> bxi_x, bxi_y, bxi_z;
   // Flowing particles that may touch the floor wall before the next build (z < a + skin).

@@ -1,0 +1,41 @@
+#pragma once
+// Positions and radii packed per particle, (x, y, z, a) in one 32-byte record, for the pair
+// loop's first pass: a partner's record is one aligned vector load (one cache line) instead of
+// four loads from four arrays (force/touching_batch.hpp). A copy of Particles' x, y, z and
+// radius, refreshed where those change: after each drift (each thread its own range) and when
+// the lists are built (all particles, after the re-sort).
+#include "sift/dem/particles.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace sift::dem {
+
+class PackedPositions {
+ public:
+  // Room for n particles (contents undefined until pack()); keeps the buffer if n is unchanged.
+  void resize(std::size_t n) {
+    if (store_.size() == 4 * n + 4) return;
+    store_.assign(4 * n + 4, 0.0);
+    const auto at = reinterpret_cast<std::uintptr_t>(store_.data());
+    data_ = store_.data() + (32 - at % 32) % 32 / sizeof(double);
+  }
+  // Records [begin, end) from p.
+  void pack(const Particles& p, int begin, int end) {
+    double* __restrict q = data_;
+    for (int i = begin; i < end; ++i) {
+      q[4 * i] = p.x[i];
+      q[4 * i + 1] = p.y[i];
+      q[4 * i + 2] = p.z[i];
+      q[4 * i + 3] = p.radius[i];
+    }
+  }
+  const double* data() const { return data_; }
+
+ private:
+  std::vector<double> store_;
+  double* data_ = nullptr;  // 32-byte aligned, within store_
+};
+
+}  // namespace sift::dem
