@@ -33,9 +33,10 @@ inline CheckpointWorkload read_checkpoint_workload(const std::string& path) {
   auto time = [&](double t) { return u.to_user(t, coupling::Dim::time); };
   w.description = fmt::format(
       "the state of `{}` at t = {:.4g}{} (its case's parameters: t_c = {:.4g}{}, dt = {:.4g}{}, "
-      "skin {} d_s)",
+      "skin {}{} d_s)",
       path, time(static_cast<double>(w.state.step) * w.c.dem.time_step), tu,
-      time(w.c.dem.contact_time), tu, time(w.c.dem.time_step), tu, w.c.dem.skin);
+      time(w.c.dem.contact_time), tu, time(w.c.dem.time_step), tu,
+      w.c.dem.adaptive_skin ? "adaptive up to " : "", w.c.dem.skin);
   return w;
 }
 

@@ -3,6 +3,7 @@
 #include "sift/dem/force/pair_loop.hpp"
 #include "sift/dem/integrate/step_stability.hpp"
 #include "sift/dem/integrate/velocity_verlet.hpp"
+#include "sift/dem/neighbor/adaptive_skin.hpp"
 #include "sift/dem/neighbor/spring_store.hpp"
 #include "sift/dem/parallel/barrier.hpp"
 #include "sift/dem/scene/chute_scene.hpp"
@@ -221,6 +222,8 @@ void Engine::rebuild_begin(int ranges, long long step) {
     p_.y[i] -= box_.width * ky;
     unwrap_potential_ -= p_.mass[i] * (gravity_.x() * box_.length * kx + gravity_.y() * box_.width * ky);
   }
+  // The skin of this build, from how long the last list lasted (flow_ is still the last build's).
+  if (params_.adaptive_skin && step > flow_.bound.step) set_skin(AdaptiveSkin{params_.skin}.next(skin_, step - flow_.bound.step));
   const std::vector<int> perm = cell_order(p_, box_, cutoff_);
   p_.permute_prefix(perm);
   for (auto* w : {&wxi_x_, &wxi_y_, &wxi_z_}) {
@@ -234,6 +237,11 @@ void Engine::rebuild_begin(int ranges, long long step) {
   flow_ = FlowReference::measure(p_, flow_bin, step);
   set_reference_velocities();
   builder_.prepare(p_, xr_.data(), yr_.data(), zr_.data(), box_, skin_, ranges);
+}
+
+void Engine::set_skin(double skin) {
+  skin_ = skin;
+  cutoff_ = params_.size_ratio + skin_;
 }
 
 void Engine::set_reference_velocities() {

@@ -53,6 +53,7 @@ State Engine::save_state() const {
   s.flow_vx = flow_.vx;
   s.flow_vy = flow_.vy;
   s.flow_step = flow_.bound.step;
+  s.skin = skin_;
   s.rng = rng_.state();
   return s;
 }
@@ -81,6 +82,8 @@ void Engine::restore_state(const State& s) {
       fail("reference flow: finite nodes of matching sizes with strictly ascending z, built at a "
            "step in [0, step]");
   }
+  if (!(s.skin == 0.0 || (s.skin > 0.0 && s.skin <= params_.skin)))
+    fail("skin must be in (0, dem.skin = " + std::to_string(params_.skin) + "], or 0 (not stored)");
   {
     std::vector<char> seen(nf, 0);
     for (int id : s.order) {
@@ -121,6 +124,7 @@ void Engine::restore_state(const State& s) {
   flow_.vx = s.flow_vx;
   flow_.vy = s.flow_vy;
   flow_.bound.step = s.flow_step;
+  set_skin(s.skin > 0.0 ? s.skin : params_.skin);
   set_reference_velocities();
   build_lists_and_extend();
   for (std::size_t k = 0; k < n; ++k) {

@@ -531,6 +531,13 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where, F
                    "\"lammps\" (or unset) " + with + ", or dem.engine = \"sift\"");
       d.lever_arm = dem::LeverArm::lammps;
     }
+    // LAMMPS keeps its neighbour skin (dem.skin) fixed.
+    if (d.adaptive_skin) {
+      if (c.is_given("dem.adaptive_skin"))
+        check.fail("dem.adaptive_skin", "LAMMPS's neighbour skin is dem.skin, fixed",
+                   "false (or unset) " + with + ", or dem.engine = \"sift\"");
+      d.adaptive_skin = false;
+    }
     // LAMMPS's linear_history divides by k_t when a contact slides.
     if (!(d.tangential_stiffness_ratio > 0))
       check.fail("dem.tangential_stiffness_ratio", "no tangential spring " + with,

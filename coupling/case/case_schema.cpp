@@ -390,7 +390,11 @@ std::vector<KeySpec> build_schema() {
       "in the surface velocity and the torque, DESIGN §2), \"lammps\" as LAMMPS (full radius in "
       "the surface velocity; the engine's own with dem.engine = \"lammps\"), for cross-checks"));
   k.push_back(number("dem.skin", Dim::length, [](Case& c) -> double& { return c.dem.skin; },
-                     open_closed(0, 2), "Verlet-list skin"));
+                     open_closed(0, 2), "Verlet-list skin; with dem.adaptive_skin the largest"));
+  k.push_back(boolean("dem.adaptive_skin", [](Case& c) -> bool& { return c.dem.adaptive_skin; },
+                      "sift's engine picks each list build's skin for the cheapest step, between "
+                      "dem.skin/10 and dem.skin, from how long the last list lasted (docs/dem.md); "
+                      "false: always dem.skin (LAMMPS: always false)"));
   k.push_back(number("dem.base_coverage", Dim::none,
                      [](Case& c) -> double& { return c.dem.base_coverage; }, open_closed(0, 1),
                      "base particles placed, as a fraction of the random-sequential-addition limit"));

@@ -103,6 +103,7 @@ void write_checkpoint(const std::string& path, const dem::State& s, const std::s
     g.write("flow_vx", s.flow_vx, {s.flow_vx.size()});
     g.write("flow_vy", s.flow_vy, {s.flow_vy.size()});
     g.set_attr("flow_step", static_cast<std::int64_t>(s.flow_step));
+    g.set_attr("skin", s.skin);
     write_ints(g, "spring_i", s.spring_i);
     write_ints(g, "spring_j", s.spring_j);
     g.write("spring", s.spring, {s.spring.size() / 3, 3});
@@ -190,6 +191,8 @@ dem::State read_checkpoint(const std::string& path, std::string* case_toml,
     } else {
       s.flow_step = s.step;
     }
+    // Checkpoints from before the adaptive skin were built with dem.skin (0: not stored).
+    s.skin = g.has_attr("skin") ? g.attr_double("skin") : 0.0;
     s.spring_i = read_ints(g, "spring_i");
     s.spring_j = read_ints(g, "spring_j");
     s.spring = g.read_double("spring");

@@ -125,16 +125,23 @@ dem::SettleResult settle(dem::Engine& engine, const Case& c, bool quiet) {
 // [limits]); the stored text is not read as a case again, which would resolve its file paths
 // from the checkpoint's folder.
 // Keys that format_case writes since a later version: a checkpoint's case without the key's line
-// was made before it existed, that is with the behaviour its default keeps. Such a line of the
-// present case is dropped for the comparison when it holds the default; any other value is a
-// change. dem.lever_arm (2026-12-17): "contact" on sift's engine, "lammps" on LAMMPS (its own).
+// was made before it existed, that is with the behaviour of `before`. Such a line of the present
+// case is dropped for the comparison when it holds that value; any other value is a change (the
+// refusal names it). dem.lever_arm (2026-12-17): "contact" on sift's engine, "lammps" on LAMMPS
+// (its own), the defaults. dem.adaptive_skin (2026-12-18): false, which is not the default: an
+// older checkpoint resumes with --set dem.adaptive_skin=false.
 std::string without_keys_added_since(const std::string& stored_case, const std::string& now,
                                      const Case& c) {
-  if (stored_case.find("\nlever_arm = ") != std::string::npos) return now;
   const std::string lever =
       c.engine == DemEngine::lammps ? "lever_arm = \"lammps\"\n" : "lever_arm = \"contact\"\n";
-  return without_case_lines(now,
-                            [&](std::string_view, std::string_view line) { return line == lever; });
+  const std::vector<std::pair<std::string, std::string>> added = {
+      {"\nlever_arm = ", lever}, {"\nadaptive_skin = ", "adaptive_skin = false\n"}};
+  std::vector<std::string> before;
+  for (const auto& [key, line] : added)
+    if (stored_case.find(key) == std::string::npos) before.push_back(line);
+  return without_case_lines(now, [&](std::string_view, std::string_view line) {
+    return std::find(before.begin(), before.end(), line) != before.end();
+  });
 }
 
 // Lines that format_case wrote before a later version and writes no more: the keys whose
@@ -166,11 +173,17 @@ void refuse_changed_case(const std::string& stored_text, const Case& c, const st
   if (comparable_case_text(stored_case) != comparable_case_text(now)) {
     const std::string changes =
         case_changes(comparable_case_text(stored_case), comparable_case_text(now));
+    const bool before_adaptive_skin =
+        stored_case.find("\nadaptive_skin = ") == std::string::npos && c.dem.adaptive_skin;
     throw ConfigError(c.path, 0, "", "",
                       fmt::format("the case differs from the one the checkpoint {} was made "
                                   "with: {}",
                                   ckpt, changes.empty() ? "(formatting only)" : changes),
-                      "resume with the same case and --set values, or " + start_over);
+                      std::string(before_adaptive_skin
+                                      ? "the checkpoint is from before the adaptive skin: "
+                                        "resume with --set dem.adaptive_skin=false; else "
+                                      : "") +
+                          "resume with the same case and --set values, or " + start_over);
   }
 }
 

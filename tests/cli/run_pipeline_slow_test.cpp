@@ -211,6 +211,31 @@ TEST_CASE("an interrupted run resumed from its checkpoint matches an uninterrupt
   INFO(changed.output);
   CHECK(changed.status == 2);
   CHECK(changed.output.find("dem.lever_arm") != std::string::npos);
+  {
+    // One made before dem.adaptive_skin existed ran with a fixed skin, which is not the default:
+    // refused, with the --set that resumes it.
+    const std::string line = "adaptive_skin = true\n";
+    auto edit = [&](bool remove) {
+      sift::h5::File c(ckpt.string(), sift::h5::File::Mode::read_write);
+      std::string stored = c.root().attr_string("case_toml");
+      if (remove) {
+        const std::size_t at = stored.find(line);
+        REQUIRE(at != std::string::npos);
+        stored.erase(at, line.size());
+      } else {
+        const std::size_t at = stored.find("\nbase_coverage = ");
+        REQUIRE(at != std::string::npos);
+        stored.insert(at + 1, line);
+      }
+      c.root().set_attr("case_toml", stored);
+    };
+    edit(true);
+    const auto old = run_sift("run " + case_path("quick.toml") + " -o " + b + opts + " --resume");
+    INFO(old.output);
+    CHECK(old.status == 2);
+    CHECK(old.output.find("--set dem.adaptive_skin=false") != std::string::npos);
+    edit(false);
+  }
   const auto rb = run_sift("run " + case_path("quick.toml") + " -o " + b + opts + " --resume");
   INFO(rb.output);
   REQUIRE(fs::exists(b));

@@ -42,4 +42,20 @@ inline double kinetic_energy(const Engine& e) {
   return k;
 }
 
+// A small 25-degree chute with stiff contacts (t_c = 0.005, dt = t_c/10): 389 particles poured
+// onto the base; it lands within 2 500 steps and flows slowly, so its lists last long.
+inline DemParams small_chute(int threads) {
+  DemParams p;
+  p.n_small = 300;
+  p.n_large = 89;
+  p.length = 12.0;
+  p.width = 6.0;
+  p.angle_deg = 25.0;
+  p.time_step = p.contact_time / 10.0;
+  p.fill_fraction = 0.3;
+  p.threads = threads;
+  p.seed = 11;
+  return p;
+}
+
 }  // namespace sift::dem::test

@@ -93,6 +93,8 @@ TEST_CASE("the neighbour list misses no touching pair in a fast chute flow", "[d
   INFO("builds during the comparison " << builds);
   CHECK(builds >= 2);
   CHECK(builds < 100);
+  INFO("skin " << e.skin());
+  CHECK(e.skin() > 0.0);
 }
 
 TEST_CASE("the neighbour list misses no touching pair in a sheared gas", "[dem][neighbor]") {
@@ -118,6 +120,20 @@ TEST_CASE("the neighbour list misses no touching pair in a sheared gas", "[dem][
   // Collisions happen: tens of them, each touching for about t_c/dt = 20 steps.
   CHECK(compare_every_step(e, 1500, false) > 400);
   CHECK(e.rebuild_count() - before >= 2);
+}
+
+TEST_CASE("the neighbour list misses no touching pair with an adaptive skin below dem.skin",
+          "[dem][neighbor]") {
+  // A slower chute with stiff contacts: its lists last long, so the adaptive skin shrinks to a
+  // fraction of dem.skin, and the rebuild bound must hold with that skin.
+  const DemParams p = sift::dem::test::small_chute(1);
+  Engine e(p);
+  e.advance(30000);  // poured onto the base and flowing
+  const long long before = e.rebuild_count();
+  CHECK(compare_every_step(e, 1500, true) > 1500 * 100);
+  INFO("skin " << e.skin() << ", builds " << e.rebuild_count() - before);
+  CHECK(e.rebuild_count() - before >= 2);
+  CHECK(e.skin() < 0.5 * p.skin);
 }
 
 TEST_CASE("the flow reference of a linear shear: slope, speeds and the steps a list holds",

@@ -8,22 +8,9 @@
 #include <cstring>
 
 using namespace sift::dem;
+using sift::dem::test::small_chute;
 
 namespace {
-
-DemParams small_chute(int threads) {
-  DemParams p;
-  p.n_small = 300;
-  p.n_large = 89;
-  p.length = 12.0;
-  p.width = 6.0;
-  p.angle_deg = 25.0;
-  p.time_step = p.contact_time / 10.0;
-  p.fill_fraction = 0.3;
-  p.threads = threads;
-  p.seed = 11;
-  return p;
-}
 
 bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
@@ -34,6 +21,7 @@ void require_identical(const State& a, const State& b) {
   CHECK(a.t == b.t);
   CHECK(a.rebuilds == b.rebuilds);
   CHECK(a.flow_step == b.flow_step);
+  CHECK(a.skin == b.skin);
   for (auto field : {&State::position, &State::velocity, &State::omega, &State::force,
                      &State::torque, &State::spring, &State::wall_spring,
                      &State::reference_position, &State::flow_z, &State::flow_vx, &State::flow_vy})
@@ -54,6 +42,9 @@ TEST_CASE("restore_state and continue is bitwise identical to the uninterrupted 
     a.advance(2500);  // landed on the base: contacts, springs and base/wall contacts exist
     const State mid = a.save_state();
     REQUIRE(!mid.spring.empty());
+    // The adaptive skin has moved off dem.skin, so the restore must carry it (the next builds'
+    // steps depend on it).
+    REQUIRE(mid.skin < p.skin);
     a.advance(1000);  // spans several neighbour-list rebuilds
     Engine b(p);
     b.restore_state(mid);

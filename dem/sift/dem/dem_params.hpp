@@ -31,7 +31,10 @@ struct DemParams {
   double tangential_stiffness_ratio = 2.0 / 7.0;  // k_t / k_n
   double tangential_damping_ratio = 1.0;          // gamma_t / gamma_n
   LeverArm lever_arm = LeverArm::contact_point;
-  double skin = 0.2;                              // Verlet-list skin
+  double skin = 0.2;                              // Verlet-list skin (adaptive: the largest)
+  // Choose each build's skin for the cheapest step (neighbor/adaptive_skin.hpp); off: always
+  // `skin`.
+  bool adaptive_skin = true;
   double base_coverage = 0.9;   // fraction of the random-sequential-addition jamming limit
   int base_layers = 1;          // 1: monolayer on z = 0; more: a thicker disordered base
   double fill_fraction = 0.3;   // solid fraction of the initial loose random packing

@@ -90,6 +90,7 @@ class Engine {
   long long step_count() const { return step_; }
   double dt() const { return dt_; }
   long long rebuild_count() const { return rebuilds_; }
+  double skin() const { return skin_; }  // of the present list (DemParams::adaptive_skin)
 
   // Largest overlap of the last step, and the largest since reset_peak_overlap(), relative to
   // the smaller diameter of each pair.
@@ -155,6 +156,7 @@ class Engine {
   // the current positions belong to.
   void rebuild_begin(int ranges, long long step);
   void set_reference_velocities();  // ur_, vr_ from flow_ at the reference heights
+  void set_skin(double skin);       // skin_ and cutoff_
   void assemble_lists();            // the builder's ranges joined, thread partition, ghosts
   void restore_springs(int begin, int end);  // rows [begin, end) of the new list
   void finish_lists();

@@ -24,6 +24,9 @@ struct State {
   // The reference flow of that build (FlowReference): its nodes z, V_x, V_y and the build's step.
   std::vector<double> flow_z, flow_vx, flow_vy;
   long long flow_step = 0;
+  // The skin of that build (AdaptiveSkin); 0 where not stored (checkpoints from before the
+  // adaptive skin): DemParams::skin.
+  double skin = 0.0;
   // Tangential springs of touching pairs: the spring on the oriented pair (spring_i, spring_j)
   // (public ids), spring M x 3. Floor-wall springs per flowing particle (N_flow x 3, id order).
   std::vector<int> spring_i, spring_j;
