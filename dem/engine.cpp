@@ -468,8 +468,9 @@ void Engine::advance(long long n) {
 // One parallel region for all n steps (a region per phase would cost a fork and join each).
 // Per step, two barriers: kick + drift of the own range; barrier; rebuild once the list may miss
 // a pair (FlowReference::holds; the partner search shared); forces of the own rows; barrier; overlap check,
-// ghosts onto the own range and the closing kick. The next step's kick + drift touches only the
-// own range, so it needs no barrier before it. Every thread takes the same branches from the
+// ghosts onto the own range and the closing kick (but for the last step done in the next step's
+// kick + drift pass, bit for bit the same). The next step's kick + drift touches only the own
+// range, so it needs no barrier before it. Every thread takes the same branches from the
 // same shared values, so the barriers always match.
 template <bool Record>
 void Engine::advance_impl(long long n) {
@@ -494,7 +495,7 @@ void Engine::advance_impl(long long n) {
       const FlowReference::Bound bound = flow_.bound;  // thread 0 may rebuild below
       const double tau = static_cast<double>(step - bound.step) * dt_;
       moved[t] = kick_drift(p_, xr_.data(), yr_.data(), zr_.data(), ur_.data(), vr_.data(), tau,
-                            nl_.part[t], nl_.part[t + 1], h, dt_);
+                            nl_.part[t], nl_.part[t + 1], h, dt_, s > 0);
       packed_.pack(p_, nl_.part[t], nl_.part[t + 1]);
       barrier.arrive_and_wait();
       double worst = 0.0;
@@ -558,7 +559,8 @@ void Engine::advance_impl(long long n) {
         break;
       }
       ghost_phase(t);
-      kick(p_, nl_.part[t], nl_.part[t + 1], h);
+      // The closing kick; inside the region it is the next step's opening pass (kick_drift).
+      if (s + 1 == n) kick(p_, nl_.part[t], nl_.part[t + 1], h);
     }
     if (t == 0) watch_ = watch;
   }

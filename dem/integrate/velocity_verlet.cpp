@@ -12,6 +12,7 @@ void kick_arrays(int n, double h, double* __restrict v, const double* __restrict
   for (int i = 0; i < n; ++i) v[i] += h * inv[i] * f[i];
 }
 
+template <int Kicks>
 double kick_drift_arrays(int n, double h, double dt, double* __restrict x, double* __restrict y,
                          double* __restrict z, double* __restrict vx, double* __restrict vy,
                          double* __restrict vz, double* __restrict wx, double* __restrict wy,
@@ -26,12 +27,16 @@ double kick_drift_arrays(int n, double h, double dt, double* __restrict x, doubl
   double worst = 0.0, sum = 0.0;
 #pragma omp simd reduction(max : worst) reduction(+ : sum)
   for (int i = 0; i < n; ++i) {
-    vx[i] += h * im[i] * fx[i];
-    vy[i] += h * im[i] * fy[i];
-    vz[i] += h * im[i] * fz[i];
-    wx[i] += h * ii[i] * tx[i];
-    wy[i] += h * ii[i] * ty[i];
-    wz[i] += h * ii[i] * tz[i];
+    // Kicks = 2: the last step's closing kick and this step's opening one, with the same forces,
+    // as two updates written as kick_arrays writes one (so the same bits as two passes).
+    for (int k = 0; k < Kicks; ++k) {
+      vx[i] += h * im[i] * fx[i];
+      vy[i] += h * im[i] * fy[i];
+      vz[i] += h * im[i] * fz[i];
+      wx[i] += h * ii[i] * tx[i];
+      wy[i] += h * ii[i] * ty[i];
+      wz[i] += h * ii[i] * tz[i];
+    }
     x[i] += dt * vx[i];
     y[i] += dt * vy[i];
     z[i] += dt * vz[i];
@@ -49,10 +54,11 @@ double kick_drift_arrays(int n, double h, double dt, double* __restrict x, doubl
 
 double kick_drift(Particles& p, const double* xr, const double* yr, const double* zr,
                   const double* ur, const double* vr, double tau, int begin, int end, double h,
-                  double dt) {
+                  double dt, bool closing_kick_first) {
   const int b = begin;
   double check = 0.0;
-  const double worst = kick_drift_arrays(
+  const auto arrays = closing_kick_first ? kick_drift_arrays<2> : kick_drift_arrays<1>;
+  const double worst = arrays(
       end - begin, h, dt, p.x.data() + b, p.y.data() + b, p.z.data() + b, p.vx.data() + b,
       p.vy.data() + b, p.vz.data() + b, p.wx.data() + b, p.wy.data() + b, p.wz.data() + b,
       p.fx.data() + b, p.fy.data() + b, p.fz.data() + b, p.tx.data() + b, p.ty.data() + b,

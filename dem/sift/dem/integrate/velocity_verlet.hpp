@@ -15,8 +15,11 @@ void kick(Particles& p, int begin, int end, double h);
 // The opening half of a step, fused: v += h F/m, w += h T/I, then x += dt v, for [begin, end);
 // returns the largest squared deviation from the reference displacement since the last build,
 // |x - (xr + tau ur, yr + tau vr, zr)|^2 (FlowReference), or +inf if some position is not finite.
+// closing_kick_first: the previous step's closing kick (with the same F, T) is applied first in
+// the same pass, bit for bit as kick() then kick_drift(): between steps inside one advance
+// nothing reads the full-step velocities, so the engine saves a pass over the particles.
 double kick_drift(Particles& p, const double* xr, const double* yr, const double* zr,
                   const double* ur, const double* vr, double tau, int begin, int end, double h,
-                  double dt);
+                  double dt, bool closing_kick_first = false);
 
 }  // namespace sift::dem
