@@ -124,7 +124,8 @@ void Engine::restore_state(const State& s) {
   flow_.vx = s.flow_vx;
   flow_.vy = s.flow_vy;
   flow_.bound.step = s.flow_step;
-  set_skin(s.skin > 0.0 ? s.skin : params_.skin);
+  // The stored skin where it adapts; a fixed one is dem.skin whatever the checkpoint's.
+  set_skin(params_.adaptive_skin && s.skin > 0.0 ? s.skin : params_.skin);
   set_reference_velocities();
   build_lists_and_extend();
   for (std::size_t k = 0; k < n; ++k) {

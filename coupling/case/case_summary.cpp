@@ -7,6 +7,7 @@
 #include "sift/cg/sample_cost.hpp"
 #include "sift/cg/kernels/kernel.hpp"
 #include "sift/coupling/case/case_summary.hpp"
+#include "sift/dem/neighbor/adaptive_skin.hpp"
 
 namespace sift::coupling {
 
@@ -31,14 +32,32 @@ struct RunCost {
   static constexpr double step_gain = 1.78;
   static constexpr double gain_from_particles = 1100, full_gain_particles = 6000;
   static constexpr double build_penalty = 1.45;
-  // The same engine on a 2-core Zen 3 without AVX-512 (AVX2): the steps' and the builds' costs
+  // A 2-core Zen 3 without AVX-512 (AVX2), with the engine of 2026-12-18 (the first pass of the
+  // pair loop in AVX2, the adaptive skin, the fused kicks): the steps' and the builds' costs
   // above times these, on one thread and on two, fitted exactly to four runs there (one thread:
   // the quick case and the soft paper case to 4 s; two threads: the soft and the stiff paper
-  // case to 4 s) and checked against two more (docs/performance.md, "sift check's estimate on
-  // a host without AVX-512"). The builds' term carries the soft flow's extra cost per step (it
-  // is a fit, as above): half-width SIMD costs a stiff step only 1.1-1.2x.
-  static constexpr double avx2_step[2] = {1.21, 1.10}, avx2_build[2] = {4.99, 2.76};
+  // case to 4 s) and checked against the demo on two threads (docs/performance.md, "The first
+  // pass in AVX2, the adaptive skin"). The builds' term carries the soft flow's extra cost per
+  // step (it is a fit, as above). The AVX-512 costs above are from the engine before those
+  // changes, which were not measured there: this host's estimates are now below that host's.
+  static constexpr double avx2_step[2] = {0.93, 0.78}, avx2_build[2] = {2.05, 1.19};
 };
+
+// The skin the runs settle at, and what it changes. The costs above were measured at skin
+// 0.2 d_s. A list lasts k s steps, k = 1 / (builds_per_time 0.2 dt) in this count, so with
+// dem.adaptive_skin the engine settles at AdaptiveSkin's sqrt(C / k) within its bounds
+// (neighbor/adaptive_skin.hpp), and the builds scale as 1/skin. The same cost model says what a
+// step saves at a smaller skin: the listed pairs inside the skin cost P1 = build_cost / C per
+// particle-step and d_s of skin (C = B / P1), here 16% of a step at the stiff paper scene's
+// 0.058 d_s (measured: 10-12%; build_cost also carries the soft flow's extra cost per step, and
+// the AVX2 factors scale this term with the steps': the four-run fit below absorbs both). The
+// same term makes a fixed skin above 0.2 cost more per step, which was not measured.
+double settled_skin(const dem::DemParams& d) {
+  if (!d.adaptive_skin) return d.skin;
+  const double per_skin = 1.0 / (RunCost::builds_per_time * 0.2 * d.time_step);  // k
+  const dem::AdaptiveSkin rule{d.skin};
+  return std::clamp(std::sqrt(rule.build_cost / per_skin), rule.smallest_share * d.skin, d.skin);
+}
 
 // Flowing particles and the monolayer base's (about 0.7 per unit of base area).
 double counted_particles(const dem::DemParams& d) {
@@ -59,7 +78,8 @@ DemWork estimated_dem_work(const Case& c, EstimateHost host) {
   const auto& d = c.dem;
   DemWork w;
   w.steps = std::ceil(d.t_end / d.time_step);
-  w.builds = std::min(w.steps, RunCost::builds_per_time * (0.2 / d.skin) * d.t_end);
+  const double skin = settled_skin(d);
+  w.builds = std::min(w.steps, RunCost::builds_per_time * (0.2 / skin) * d.t_end);
   const double n = counted_particles(d);
   // More than two threads were never measured here: counted as two.
   double step_gain = 1.0, build_factor = 1.0;
@@ -69,7 +89,10 @@ DemWork estimated_dem_work(const Case& c, EstimateHost host) {
     step_gain = 1.0 + (RunCost::step_gain - 1.0) * ramp;
     build_factor = RunCost::build_penalty;
   }
-  double steps_s = n * w.steps * RunCost::step_cost / step_gain;
+  const double step_cost = std::max(
+      0.5 * RunCost::step_cost,
+      RunCost::step_cost - RunCost::build_cost / dem::AdaptiveSkin::build_cost * (0.2 - skin));
+  double steps_s = n * w.steps * step_cost / step_gain;
   double builds_s = n * w.builds * RunCost::build_cost * build_factor;
   if (!host.avx512) {
     const int k = d.threads > 1 ? 1 : 0;
@@ -127,10 +150,13 @@ std::string case_summary(const Case& c, EstimateHost host) {
                    d.n_small, d.n_large, d.contact_time / d.time_step, d.time_step, steps, kn);
   const DemWork w = estimated_dem_work(c, host);
   s += fmt::format("# estimated DEM wall time: {:.3g} s on {} thread(s) ({:.4g} steps, about {:.3g} "
-                   "neighbour-list builds; sift engine, at costs measured on a 2-core {} host: "
-                   "the paper scene's runs within 15%, small scenes' within a factor 1.6)\n",
+                   "neighbour-list builds; sift engine, at costs measured on a 2-core {} host{})\n",
                    w.seconds, d.threads, w.steps, w.builds,
-                   host.avx512 ? "AVX-512 (Zen 5)" : "AVX2 (Zen 3; this CPU has no AVX-512)");
+                   host.avx512 ? "AVX-512 (Zen 5)" : "AVX2 (Zen 3; this CPU has no AVX-512)",
+                   host.avx512 ? " with the engine before 2026-12-18, not remeasured since: likely "
+                                 "pessimistic (the AVX2 host's estimates are now below these)"
+                               : ": the paper scene's runs within 15%, small scenes' within a "
+                                 "factor 1.3");
   const CgWork cw = estimated_cg_work(c);
   s += fmt::format("# estimated coarse-graining wall time of the samples: {:.3g} s ({:.4g} samples "
                    "on about {:.0f} profile nodes, point terms {}; {:.3g} kernel terms in all, at "

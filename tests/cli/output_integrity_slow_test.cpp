@@ -21,11 +21,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A run of a few seconds (quick.toml to t = 10, ~4 s on one core) and a longer one (t = 24).
-const std::string short_run = " --set dem.t_end=10 --set cg.steady_window=[6,10] "
-                              "--set cg.windows.length=2 --set cg.windows.stop=8 -q";
-const std::string long_run = " --set dem.t_end=24 --set cg.steady_window=[20,24] "
-                             "--set cg.windows.length=2 --set cg.windows.stop=20 -q";
+// A run of a few seconds (quick.toml to t = 30, about 1.5 s of DEM on one core with the engine
+// of 2026-12-18) and a longer one (t = 60). The tests signal a run at its first checkpoint
+// (0.3 s of wall time in): it must still be running then, so a faster engine needs longer runs
+// (at t = 10 the run had finished before the signal).
+const std::string short_run = " --set dem.t_end=30 --set cg.steady_window=[26,30] "
+                              "--set cg.windows.length=2 --set cg.windows.stop=28 -q";
+const std::string long_run = " --set dem.t_end=60 --set cg.steady_window=[56,60] "
+                             "--set cg.windows.length=2 --set cg.windows.stop=56 -q";
 
 // `sift ARGS` in the background; its PID.
 int start_sift(const std::string& args) {

@@ -7,6 +7,7 @@
 
 #include "sift/coupling/case/case_reader.hpp"
 #include "sift/coupling/case/case_summary.hpp"
+#include "sift/dem/neighbor/adaptive_skin.hpp"
 
 using sift::coupling::estimated_dem_work;
 using sift::coupling::read_case_text;
@@ -50,13 +51,44 @@ TEST_CASE("sift check estimates for the CPU class it runs on", "[case]") {
   const std::string on_avx2 = case_summary(c, {.avx512 = false});
   CHECK(on_avx512.find("AVX-512 (Zen 5) host") != std::string::npos);
   CHECK(on_avx2.find("AVX2 (Zen 3; this CPU has no AVX-512) host") != std::string::npos);
-  // Without AVX-512 the SIMD loops are half as wide: slower on one thread and on two, by less
-  // than the width on a stiff chute's steps (the loops are not all of a step).
+  // Each class has its own costs, within the SIMD width of each other (the loops are not all of a
+  // step; the AVX2 host's were measured with a later engine, so which is lower is no rule).
   for (int threads : {1, 2}) {
     const auto t = chute(5000, threads, 10.0);
     const double wide = estimated_dem_work(t, {.avx512 = true}).seconds;
     const double narrow = estimated_dem_work(t, {.avx512 = false}).seconds;
-    CHECK(narrow > 1.05 * wide);
     CHECK(narrow < 2.0 * wide);
+    CHECK(wide < 2.0 * narrow);
+  }
+}
+
+TEST_CASE("DEM work estimate counts the skin the adaptive rule settles at", "[case]") {
+  // The count's lists last k s steps, k = 1 / (30 x 0.2 dt): iterate the engine's own rule on
+  // such a flow and compare the builds it implies with the estimate's.
+  const double builds_per_time_at_02 = 30.0;
+  for (double contact_time : {0.005, 0.05}) {
+    auto c = chute(5000, 1, 10.0);
+    c.dem.contact_time = contact_time;
+    c.dem.time_step = contact_time / 50;
+    const double k = 1.0 / (builds_per_time_at_02 * 0.2 * c.dem.time_step);
+    const sift::dem::AdaptiveSkin rule{c.dem.skin};
+    double s = c.dem.skin;
+    for (int b = 0; b < 60; ++b) s = rule.next(s, std::max<long long>(1, std::llround(k * s)));
+    const auto adaptive = estimated_dem_work(c);
+    INFO("t_c " << contact_time << ", settled skin " << s);
+    CHECK(adaptive.builds == Approx(builds_per_time_at_02 * 0.2 / s * c.dem.t_end).epsilon(0.01));
+    auto fixed = c;
+    fixed.dem.adaptive_skin = false;
+    const auto at_skin = estimated_dem_work(fixed);
+    if (contact_time == 0.005) {
+      // Stiff: a smaller skin, more builds and cheaper steps; the total moves by less than the
+      // builds do.
+      CHECK(s < 0.5 * c.dem.skin);
+      CHECK(adaptive.builds > 2 * at_skin.builds);
+      CHECK(adaptive.seconds < 1.5 * at_skin.seconds);
+    } else {
+      CHECK(s == c.dem.skin);  // soft and fast: the best skin is above dem.skin
+      CHECK(adaptive.seconds == at_skin.seconds);
+    }
   }
 }

@@ -7,7 +7,7 @@
 #include "sift/dem/particles.hpp"
 
 #include <cstddef>
-#include <cstdint>
+#include <new>
 #include <vector>
 
 namespace sift::dem {
@@ -16,14 +16,11 @@ class PackedPositions {
  public:
   // Room for n particles (contents undefined until pack()); keeps the buffer if n is unchanged.
   void resize(std::size_t n) {
-    if (store_.size() == 4 * n + 4) return;
-    store_.assign(4 * n + 4, 0.0);
-    const auto at = reinterpret_cast<std::uintptr_t>(store_.data());
-    data_ = store_.data() + (32 - at % 32) % 32 / sizeof(double);
+    if (records_.size() != 4 * n) records_.assign(4 * n, 0.0);
   }
   // Records [begin, end) from p.
   void pack(const Particles& p, int begin, int end) {
-    double* __restrict q = data_;
+    double* __restrict q = records_.data();
     for (int i = begin; i < end; ++i) {
       q[4 * i] = p.x[i];
       q[4 * i + 1] = p.y[i];
@@ -31,11 +28,23 @@ class PackedPositions {
       q[4 * i + 3] = p.radius[i];
     }
   }
-  const double* data() const { return data_; }
+  const double* data() const { return records_.data(); }  // 32-byte aligned
 
  private:
-  std::vector<double> store_;
-  double* data_ = nullptr;  // 32-byte aligned, within store_
+  // Every record on a 32-byte boundary, also in copies.
+  template <class T>
+  struct Aligned32 {
+    using value_type = T;
+    Aligned32() = default;
+    template <class U>
+    Aligned32(const Aligned32<U>&) {}
+    T* allocate(std::size_t n) {
+      return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(32)));
+    }
+    void deallocate(T* p, std::size_t) { ::operator delete(p, std::align_val_t(32)); }
+    bool operator==(const Aligned32&) const { return true; }
+  };
+  std::vector<double, Aligned32<double>> records_;
 };
 
 }  // namespace sift::dem
