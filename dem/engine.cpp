@@ -223,7 +223,8 @@ void Engine::rebuild_begin(int ranges, long long step) {
     unwrap_potential_ -= p_.mass[i] * (gravity_.x() * box_.length * kx + gravity_.y() * box_.width * ky);
   }
   // The skin of this build, from how long the last list lasted (flow_ is still the last build's).
-  if (params_.adaptive_skin && step > flow_.bound.step) set_skin(AdaptiveSkin{params_.skin}.next(skin_, step - flow_.bound.step));
+  if (params_.adaptive_skin && step > flow_.bound.step)
+    set_skin(AdaptiveSkin{params_.skin}.next(skin_, step - flow_.bound.step));
   const std::vector<int> perm = cell_order(p_, box_, cutoff_);
   p_.permute_prefix(perm);
   for (auto* w : {&wxi_x_, &wxi_y_, &wxi_z_}) {

@@ -55,8 +55,7 @@ struct RunCost {
 double settled_skin(const dem::DemParams& d) {
   if (!d.adaptive_skin) return d.skin;
   const double per_skin = 1.0 / (RunCost::builds_per_time * 0.2 * d.time_step);  // k
-  const dem::AdaptiveSkin rule{d.skin};
-  return std::clamp(std::sqrt(rule.build_cost / per_skin), rule.smallest_share * d.skin, d.skin);
+  return dem::AdaptiveSkin{d.skin}.settled(per_skin);
 }
 
 // Flowing particles and the monolayer base's (about 0.7 per unit of base area).

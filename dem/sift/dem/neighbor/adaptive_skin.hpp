@@ -33,8 +33,14 @@ struct AdaptiveSkin {
   // The skin of the next build, after a list with `skin` kept for `steps` (>= 1) steps.
   double next(double skin, long long steps) const {
     const double per_skin = static_cast<double>(steps) / skin;  // k
-    const double best = std::sqrt(build_cost / per_skin);
-    return std::clamp(std::sqrt(skin * best), smallest_share * largest, largest);
+    return within_bounds(std::sqrt(skin * std::sqrt(build_cost / per_skin)));
+  }
+  // Where next() settles in a flow whose lists last per_skin (k) steps per unit skin.
+  double settled(double per_skin) const { return within_bounds(std::sqrt(build_cost / per_skin)); }
+
+ private:
+  double within_bounds(double skin) const {
+    return std::clamp(skin, smallest_share * largest, largest);
   }
 };
 
