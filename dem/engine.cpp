@@ -176,7 +176,7 @@ void Engine::finish_lists() {
   packed_.resize(p_.size());
   packed_.pack(p_, 0, static_cast<int>(p_.size()));
   const std::size_t ext = p_.size() + nl_.n_ghost();
-  for (auto* v : {&p_.fx, &p_.fy, &p_.fz, &p_.tx, &p_.ty, &p_.tz}) v->resize(ext, 0.0);
+  acc_.resize(ext);
   recorded_ = false;
   set_record_contacts(record_);
 }
@@ -279,8 +279,7 @@ double Engine::force_phase(int t, double spring_dt) {
   const int n = static_cast<int>(p_.size());
   ForceView<Law> v{p_.x.data(),  p_.y.data(),  p_.z.data(),  p_.vx.data(), p_.vy.data(),
               p_.vz.data(), p_.wx.data(), p_.wy.data(), p_.wz.data(), p_.radius.data(),
-              p_.species.data(), p_.fx.data(), p_.fy.data(), p_.fz.data(), p_.tx.data(),
-              p_.ty.data(), p_.tz.data(), packed_.data(), box_.length, box_.width, spring_dt,
+              p_.species.data(), acc_.data(), packed_.data(), box_.length, box_.width, spring_dt,
               &table_, params_.lever_arm == LeverArm::lammps ? 0.0 : 1.0};
   SlotRecord rec{rec_fx_.data(), rec_fy_.data(), rec_fz_.data(), rec_on_.data()};
   SlotRecord brec{brec_fx_.data(), brec_fy_.data(), brec_fz_.data(), brec_on_.data()};
@@ -289,13 +288,12 @@ double Engine::force_phase(int t, double spring_dt) {
   const int b = nl_.part[t], e = nl_.part[t + 1];
   for (int i = b; i < e; ++i) {
     const double m = p_.mass[i];
-    v.fx[i] = m * gx;
-    v.fy[i] = m * gy;
-    v.fz[i] = m * gz;
-    v.tx[i] = v.ty[i] = v.tz[i] = 0.0;
+    double* r = acc_.record(i);
+    r[0] = m * gx, r[1] = m * gy, r[2] = m * gz, r[3] = 0.0;
+    r[4] = r[5] = r[6] = r[7] = 0.0;
   }
   for (int g = n + nl_.ghost_part[t]; g < n + nl_.ghost_part[t + 1]; ++g)
-    v.fx[g] = v.fy[g] = v.fz[g] = v.tx[g] = v.ty[g] = v.tz[g] = 0.0;
+    std::fill_n(acc_.record(g), ForceAccumulator::stride, 0.0);
   double w = contact_rows<Law, Record, true>(v, b, e, nl_.row.data(), nl_.owner.data(),
                                              nl_.j.data(), nl_.write.data(), nl_.xi_x.data(),
                                              nl_.xi_y.data(), nl_.xi_z.data(), rec);
@@ -309,22 +307,27 @@ double Engine::force_phase(int t, double spring_dt) {
   return w;
 }
 
+// After the barrier that ends the force loops: the ghosts onto the own range, in ghost order,
+// then the own range's sums into Particles' arrays.
 void Engine::ghost_phase(int t) {
   const int n = static_cast<int>(p_.size());
-  double* fx = p_.fx.data();
-  double* fy = p_.fy.data();
-  double* fz = p_.fz.data();
-  double* tx = p_.tx.data();
-  double* ty = p_.ty.data();
-  double* tz = p_.tz.data();
   for (int q = nl_.ghost_apply_part[t]; q < nl_.ghost_apply_part[t + 1]; ++q) {
-    const int g = nl_.ghost_apply[q], i = nl_.ghost_target[g];
-    fx[i] += fx[n + g];
-    fy[i] += fy[n + g];
-    fz[i] += fz[n + g];
-    tx[i] += tx[n + g];
-    ty[i] += ty[n + g];
-    tz[i] += tz[n + g];
+    const int g = nl_.ghost_apply[q];
+    double* r = acc_.record(nl_.ghost_target[g]);
+    const double* h = acc_.record(n + g);
+    for (int c : {0, 1, 2, 4, 5, 6}) r[c] += h[c];
+  }
+  double* __restrict fx = p_.fx.data();
+  double* __restrict fy = p_.fy.data();
+  double* __restrict fz = p_.fz.data();
+  double* __restrict tx = p_.tx.data();
+  double* __restrict ty = p_.ty.data();
+  double* __restrict tz = p_.tz.data();
+  const double* __restrict r = acc_.data();
+  constexpr int s = ForceAccumulator::stride;
+  for (int i = nl_.part[t]; i < nl_.part[t + 1]; ++i) {
+    fx[i] = r[s * i], fy[i] = r[s * i + 1], fz[i] = r[s * i + 2];
+    tx[i] = r[s * i + 4], ty[i] = r[s * i + 5], tz[i] = r[s * i + 6];
   }
 }
 

@@ -16,6 +16,7 @@
 #include "sift/dem/contact/pair_table.hpp"
 #include "sift/dem/dem_params.hpp"
 #include "sift/dem/failure/overlap_watch.hpp"
+#include "sift/dem/force/force_accumulator.hpp"
 #include "sift/dem/force/packed_positions.hpp"
 #include "sift/dem/neighbor/flow_reference.hpp"
 #include "sift/dem/neighbor/neighbor_list.hpp"
@@ -188,6 +189,7 @@ class Engine {
 
   Particles p_;
   PackedPositions packed_;  // p_'s x, y, z, radius per particle, for the pair loop
+  ForceAccumulator acc_;    // the pair loop's sums (particles, then ghosts), copied into p_
   NeighborList nl_;
   NeighborBuilder builder_;
   SpringStore pending_springs_;  // springs by id across a rebuild

@@ -4,10 +4,10 @@
 // four loads from four arrays (force/touching_batch.hpp). A copy of Particles' x, y, z and
 // radius, refreshed where those change: after each drift (each thread its own range) and when
 // the lists are built (all particles, after the re-sort).
+#include "sift/dem/force/aligned_allocator.hpp"
 #include "sift/dem/particles.hpp"
 
 #include <cstddef>
-#include <new>
 #include <vector>
 
 namespace sift::dem {
@@ -31,20 +31,7 @@ class PackedPositions {
   const double* data() const { return records_.data(); }  // 32-byte aligned
 
  private:
-  // Every record on a 32-byte boundary, also in copies.
-  template <class T>
-  struct Aligned32 {
-    using value_type = T;
-    Aligned32() = default;
-    template <class U>
-    Aligned32(const Aligned32<U>&) {}
-    T* allocate(std::size_t n) {
-      return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(32)));
-    }
-    void deallocate(T* p, std::size_t) { ::operator delete(p, std::align_val_t(32)); }
-    bool operator==(const Aligned32&) const { return true; }
-  };
-  std::vector<double, Aligned32<double>> records_;
+  std::vector<double, AlignedAllocator<double, 32>> records_;  // every record 32-byte aligned
 };
 
 }  // namespace sift::dem

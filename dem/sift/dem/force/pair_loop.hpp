@@ -8,6 +8,8 @@
 // parameter.
 #include "sift/dem/contact/contact_geometry.hpp"
 #include "sift/dem/contact/pair_table.hpp"
+#include "sift/dem/force/contact_scatter.hpp"
+#include "sift/dem/force/force_accumulator.hpp"
 #include "sift/dem/force/touching_batch.hpp"
 #include "sift/dem/neighbor/neighbor_list.hpp"
 
@@ -21,7 +23,7 @@ template <class Law>
 struct ForceView {
   const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *a;
   const int* s;
-  double *fx, *fy, *fz, *tx, *ty, *tz;  // extended by the ghost entries
+  double* acc;  // ForceAccumulator records: the particles, then the ghost entries
   const double* p4;  // x, y, z, a packed per particle
   double length, width;
   double dt;  // the time the tangential springs advance by: the step, or 0 outside a step
@@ -29,12 +31,6 @@ struct ForceView {
   // The share of delta/2 taken off a radius for the lever arm in the surface velocity: 1 for
   // DESIGN §2's contact point, 0 for LAMMPS's full radius (LeverArm).
   double velocity_lever_overlap = 1.0;
-};
-
-// Per-slot copy of the last contact forces, for listing contacts (only when recording).
-struct SlotRecord {
-  double *fx, *fy, *fz;
-  unsigned char* on;
 };
 
 // Contact forces of rows [begin, end) against the partners in (row, owner, j, write, xi); owner[k]
@@ -46,8 +42,9 @@ struct SlotRecord {
 // Contacts are processed in batches in three passes: (1) a branch-free sweep of the listed
 // partners picks the touching ones (about half, at random: a branch there would mispredict) and
 // resets the springs of the others (force/touching_batch.hpp); (2) the law runs over the batch
-// as one SIMD loop on contiguous arrays (gathers only, no stores through indices); (3) a scalar
-// pass stores the springs and adds forces and torques to both particles. The order of every sum is fixed.
+// as one SIMD loop on contiguous arrays (gathers only, no stores through indices); (3) the
+// springs go back and the forces and torques onto both particles' accumulator records
+// (force/contact_scatter.hpp). The order of every sum is fixed.
 template <class Law, bool Record, bool Reaction>
 double contact_rows(const ForceView<Law>& v, int begin, int end, const int* row, const int* owner,
                     const int* pj, const int* write, double* xi_x, double* xi_y, double* xi_z,
@@ -60,12 +57,6 @@ double contact_rows(const ForceView<Law>& v, int begin, int end, const int* row,
   const double* __restrict wz = v.wz;
   const double* __restrict a = v.a;
   const int* __restrict s = v.s;
-  double* __restrict fx = v.fx;
-  double* __restrict fy = v.fy;
-  double* __restrict fz = v.fz;
-  double* __restrict tx = v.tx;
-  double* __restrict ty = v.ty;
-  double* __restrict tz = v.tz;
   // Pair type t = s_i * n_species + s_j indexes the law's parameters.
   const typename Law::Params* __restrict params = v.table->data();
   const double L = v.length, W = v.width, dt = v.dt, vlo = 0.5 * v.velocity_lever_overlap;
@@ -74,7 +65,6 @@ double contact_rows(const ForceView<Law>& v, int begin, int end, const int* row,
   ContactBatch b;
   const int* __restrict ci = b.i;
   const int* __restrict cj = b.j;
-  const int* __restrict ck = b.k;
   const int* __restrict cp = b.type;
   const double* __restrict cdx = b.dx;
   const double* __restrict cdy = b.dy;
@@ -84,8 +74,15 @@ double contact_rows(const ForceView<Law>& v, int begin, int end, const int* row,
   double* __restrict sz = b.sz;
   constexpr int batch = ContactBatch::capacity;
   static_assert(batch >= max_row, "a batch must hold the longest row");
-  alignas(64) double ofx[batch], ofy[batch], ofz[batch], omx[batch], omy[batch], omz[batch],
-      oli[batch], olj[batch];
+  ContactResults o;
+  double* __restrict ofx = o.fx;
+  double* __restrict ofy = o.fy;
+  double* __restrict ofz = o.fz;
+  double* __restrict omx = o.mx;
+  double* __restrict omy = o.my;
+  double* __restrict omz = o.mz;
+  double* __restrict oli = o.li;
+  double* __restrict olj = o.lj;
   double worst = -std::numeric_limits<double>::infinity();
 
   int i = begin;
@@ -139,32 +136,7 @@ double contact_rows(const ForceView<Law>& v, int begin, int end, const int* row,
     }
 
     // Pass 3: springs back, forces and torques onto both particles.
-    for (int q = 0; q < n; ++q) {
-      const int k = ck[q], pi = ci[q];
-      xi_x[k] = sx[q];
-      xi_y[k] = sy[q];
-      xi_z[k] = sz[q];
-      fx[pi] += ofx[q];
-      fy[pi] += ofy[q];
-      fz[pi] += ofz[q];
-      tx[pi] -= oli[q] * omx[q];
-      ty[pi] -= oli[q] * omy[q];
-      tz[pi] -= oli[q] * omz[q];
-      if constexpr (Reaction) {
-        const int w = write[k];
-        fx[w] -= ofx[q];
-        fy[w] -= ofy[q];
-        fz[w] -= ofz[q];
-        tx[w] -= olj[q] * omx[q];
-        ty[w] -= olj[q] * omy[q];
-        tz[w] -= olj[q] * omz[q];
-      }
-      if constexpr (Record) {
-        rec.fx[k] = ofx[q];
-        rec.fy[k] = ofy[q];
-        rec.fz[k] = ofz[q];
-      }
-    }
+    scatter_contacts<Reaction, Record>(b, o, write, v.acc, xi_x, xi_y, xi_z, rec);
   }
   return worst;
 }
@@ -195,11 +167,13 @@ double wall_contacts(const ForceView<Law>& v, const int* cand, int begin, int en
     xi_x[i] = xi.x, xi_y[i] = xi.y, xi_z[i] = xi.z;
     const double fn = f.normal, ftx = f.tx, fty = f.ty, ftz = f.tz;
     // torque -l_i e_z x f_t = -l_i (-f_ty, f_tx, 0)
-    v.fx[i] += ftx;
-    v.fy[i] += fty;
-    v.fz[i] += fn + ftz;
-    v.tx[i] += li * fty;
-    v.ty[i] -= li * ftx;
+    double* r = v.acc + ForceAccumulator::stride * static_cast<long>(i);
+    double* rt = r + ForceAccumulator::torque;
+    r[0] += ftx;
+    r[1] += fty;
+    r[2] += fn + ftz;
+    rt[0] += li * fty;
+    rt[1] -= li * ftx;
     worst = std::max(worst, delta / (2.0 * ai));
     if constexpr (Record) {
       rec.fx[k] = ftx;

@@ -90,6 +90,16 @@ struct CompressTables {
 };
 inline constexpr CompressTables compress_tables{};
 
+// (a_l, b_l, c_l, d_l) for each lane l of the four inputs.
+inline void transpose4(__m256d a, __m256d b, __m256d c, __m256d d, __m256d out[4]) {
+  const __m256d t0 = _mm256_unpacklo_pd(a, b), t1 = _mm256_unpackhi_pd(a, b);
+  const __m256d t2 = _mm256_unpacklo_pd(c, d), t3 = _mm256_unpackhi_pd(c, d);
+  out[0] = _mm256_permute2f128_pd(t0, t2, 0x20);
+  out[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
+  out[2] = _mm256_permute2f128_pd(t0, t2, 0x31);
+  out[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+
 // The nearest image along a side, as Box::nearest: d + (d > half ? -side : (d < -half ? side : 0)).
 inline __m256d nearest4(__m256d d, __m256d half, __m256d side) {
   const __m256d neg_half = _mm256_sub_pd(_mm256_setzero_pd(), half);
@@ -120,12 +130,10 @@ inline int append_touching_avx2(const TouchingInputs& in, int k0, int k1, const 
       const __m256d rj = _mm256_load_pd(p4 + 4 * static_cast<long>(pj[k + lane]));
       d[lane] = _mm256_blend_pd(_mm256_sub_pd(ri, rj), _mm256_add_pd(ri, rj), 0b1000);
     }
-    const __m256d t0 = _mm256_unpacklo_pd(d[0], d[1]), t1 = _mm256_unpackhi_pd(d[0], d[1]);
-    const __m256d t2 = _mm256_unpacklo_pd(d[2], d[3]), t3 = _mm256_unpackhi_pd(d[2], d[3]);
-    const __m256d dx = nearest4(_mm256_permute2f128_pd(t0, t2, 0x20), half_l, side_l);
-    const __m256d dy = nearest4(_mm256_permute2f128_pd(t1, t3, 0x20), half_w, side_w);
-    const __m256d dz = _mm256_permute2f128_pd(t0, t2, 0x31);
-    const __m256d sum = _mm256_permute2f128_pd(t1, t3, 0x31);
+    __m256d c[4];
+    transpose4(d[0], d[1], d[2], d[3], c);
+    const __m256d dx = nearest4(c[0], half_l, side_l), dy = nearest4(c[1], half_w, side_w);
+    const __m256d dz = c[2], sum = c[3];
     // squared_distance's contraction: fma(dz, dz, fma(dx, dx, dy * dy)).
     const __m256d r2 = _mm256_fmadd_pd(dz, dz, _mm256_fmadd_pd(dx, dx, _mm256_mul_pd(dy, dy)));
     const __m256d touch = _mm256_cmp_pd(r2, _mm256_mul_pd(sum, sum), _CMP_LT_OQ);
