@@ -188,9 +188,10 @@ void Engine::build_lists_and_extend() {
 }
 
 void Engine::rebuild() {
+  const int old_rows = static_cast<int>(nl_.row.size()) - 1;  // -1: the first build
   pending_springs_.reset(threads_);
-  save_springs(0, 0, p_.n_flow);
   rebuild_begin(1, step_);
+  save_springs(0, 0, old_rows);
   builder_.rows(0);
   assemble_lists();
   restore_springs(0, p_.n_flow);
@@ -199,20 +200,20 @@ void Engine::rebuild() {
 void Engine::save_springs(int shard, int begin, int end) {
   if (nl_.row.empty()) return;  // the first build
   SpringStore& springs = pending_springs_;
+  const int* __restrict next = new_index_.data();
   for (int i = begin; i < end; ++i) {
     for (int k = nl_.row[i]; k < nl_.row[i + 1]; ++k)
       if (nl_.xi_x[k] != 0.0 || nl_.xi_y[k] != 0.0 || nl_.xi_z[k] != 0.0)
-        springs.add(shard, p_.id[i], p_.id[nl_.j[k]], nl_.xi_x[k], nl_.xi_y[k], nl_.xi_z[k]);
+        springs.add(shard, next[i], next[nl_.j[k]], nl_.xi_x[k], nl_.xi_y[k], nl_.xi_z[k]);
+    // Base particles are never re-sorted.
     for (int k = nl_.base_row[i]; k < nl_.base_row[i + 1]; ++k)
       if (nl_.bxi_x[k] != 0.0 || nl_.bxi_y[k] != 0.0 || nl_.bxi_z[k] != 0.0)
-        springs.add(shard, p_.id[i], p_.id[nl_.base_j[k]], nl_.bxi_x[k], nl_.bxi_y[k],
-                    nl_.bxi_z[k]);
+        springs.add(shard, next[i], nl_.base_j[k], nl_.bxi_x[k], nl_.bxi_y[k], nl_.bxi_z[k]);
   }
 }
 
 void Engine::rebuild_begin(int ranges, long long step) {
   const int nf = p_.n_flow;
-  pending_springs_.finish(static_cast<int>(p_.size()));
 
   // Wrap into the box, then sort the flowing particles by cell (locality in the loops). The
   // wraps' share of the potential energy is kept so that Energy sees unwrapped positions.
@@ -227,6 +228,8 @@ void Engine::rebuild_begin(int ranges, long long step) {
     set_skin(AdaptiveSkin{params_.skin}.next(skin_, step - flow_.bound.step));
   const std::vector<int> perm = cell_order(p_, box_, cutoff_);
   p_.permute_prefix(perm);
+  new_index_.resize(nf);
+  for (int k = 0; k < nf; ++k) new_index_[perm[k]] = k;
   for (auto* w : {&wxi_x_, &wxi_y_, &wxi_z_}) {
     std::vector<double> tmp(nf);
     for (int k = 0; k < nf; ++k) tmp[k] = (*w)[perm[k]];
@@ -254,6 +257,7 @@ void Engine::set_reference_velocities() {
 }
 
 void Engine::assemble_lists() {
+  pending_springs_.finish(static_cast<int>(p_.size()));
   try {
     finish_lists();
   } catch (const SimulationError&) {
@@ -268,9 +272,11 @@ void Engine::restore_springs(int begin, int end) {
   const SpringStore& springs = pending_springs_;
   for (int i = begin; i < end; ++i) {
     for (int k = nl_.row[i]; k < nl_.row[i + 1]; ++k)
-      springs.find(p_.id[i], p_.id[nl_.j[k]], nl_.xi_x[k], nl_.xi_y[k], nl_.xi_z[k]);
+      if (!springs.find(i, nl_.j[k], nl_.xi_x[k], nl_.xi_y[k], nl_.xi_z[k]))
+        nl_.xi_x[k] = nl_.xi_y[k] = nl_.xi_z[k] = 0.0;
     for (int k = nl_.base_row[i]; k < nl_.base_row[i + 1]; ++k)
-      springs.find(p_.id[i], p_.id[nl_.base_j[k]], nl_.bxi_x[k], nl_.bxi_y[k], nl_.bxi_z[k]);
+      if (!springs.find(i, nl_.base_j[k], nl_.bxi_x[k], nl_.bxi_y[k], nl_.bxi_z[k]))
+        nl_.bxi_x[k] = nl_.bxi_y[k] = nl_.bxi_z[k] = 0.0;
   }
 }
 
@@ -496,7 +502,10 @@ void Engine::advance_impl(long long n) {
     OverlapWatch watch = watch_;
     for (long long s = 0; s < n && team == threads_; ++s) {
       const long long step = step0 + s + 1;  // the step the drifted positions belong to
-      const FlowReference::Bound bound = flow_.bound;  // thread 0 may rebuild below
+      // Read before the first barrier: thread 0 may rebuild below, changing them, while
+      // another thread still decides whether to rebuild.
+      const FlowReference::Bound bound = flow_.bound;
+      const double skin = skin_, cutoff = cutoff_;
       const double tau = static_cast<double>(step - bound.step) * dt_;
       moved[t] = kick_drift(p_, xr_.data(), yr_.data(), zr_.data(), ur_.data(), vr_.data(), tau,
                             nl_.part[t], nl_.part[t + 1], h, dt_, s > 0);
@@ -504,22 +513,14 @@ void Engine::advance_impl(long long n) {
       barrier.arrive_and_wait();
       double worst = 0.0;
       for (double m : moved) worst = std::max(worst, m);  // +inf: a non-finite state
-      if (!std::isfinite(worst) || !bound.holds(std::sqrt(worst), tau, skin_, cutoff_, box_)) {
-        // The rebuild: every thread saves the springs of its own rows; thread 0 re-sorts and
-        // bins; every thread finds the partners of its share of the rows; thread 0 assembles
-        // the lists; every thread restores the springs of its own new rows (which only it
-        // reads in the force loop, so no barrier follows).
-        try {
-          pending_springs_.clear(t);
-          save_springs(t, nl_.part[t], nl_.part[t + 1]);
-        } catch (...) {
-          save_error[t] = std::current_exception();  // std::bad_alloc
-        }
-        barrier.arrive_and_wait();
+      if (!std::isfinite(worst) || !bound.holds(std::sqrt(worst), tau, skin, cutoff, box_)) {
+        // The rebuild: thread 0 re-sorts and bins; every thread saves the springs of its own
+        // rows of the old list (by the particles' new indices) and finds the partners of its
+        // share of the new rows; thread 0 assembles the lists; every thread restores the
+        // springs of its own new rows (which only it reads in the force loop, so no barrier
+        // follows).
         if (t == 0) {
           try {
-            for (const auto& e : save_error)
-              if (e) std::rethrow_exception(e);
             check_state(worst);
             rebuild_begin(threads_, step);
           } catch (...) {
@@ -527,10 +528,20 @@ void Engine::advance_impl(long long n) {
           }
         }
         barrier.arrive_and_wait();
-        if (!error) builder_.rows(t);
+        if (!error) {
+          try {
+            pending_springs_.clear(t);
+            save_springs(t, nl_.part[t], nl_.part[t + 1]);
+          } catch (...) {
+            save_error[t] = std::current_exception();  // std::bad_alloc
+          }
+          builder_.rows(t);
+        }
         barrier.arrive_and_wait();
         if (t == 0 && !error) {
           try {
+            for (const auto& e : save_error)
+              if (e) std::rethrow_exception(e);
             assemble_lists();
           } catch (...) {
             error = std::current_exception();

@@ -133,14 +133,16 @@ void Engine::restore_state(const State& s) {
     p_.fx[k] = s.force[q], p_.fy[k] = s.force[q + 1], p_.fz[k] = s.force[q + 2];
     p_.tx[k] = s.torque[q], p_.ty[k] = s.torque[q + 1], p_.tz[k] = s.torque[q + 2];
   }
+  // The springs, stored by id, by the particles' internal indices (SpringStore's keys).
+  for (std::size_t k = 0; k < n; ++k) internal_of_id[p_.id[k]] = static_cast<int>(k);
   SpringStore& springs = pending_springs_;
   springs.reset(threads_);
   for (std::size_t m = 0; m < s.spring_i.size(); ++m) {
     if (s.spring_i[m] < 0 || s.spring_i[m] >= static_cast<int>(n) || s.spring_j[m] < 0 ||
         s.spring_j[m] >= static_cast<int>(n))
       fail("spring ids out of range");
-    springs.add(0, s.spring_i[m], s.spring_j[m], s.spring[3 * m], s.spring[3 * m + 1],
-                s.spring[3 * m + 2]);
+    springs.add(0, internal_of_id[s.spring_i[m]], internal_of_id[s.spring_j[m]], s.spring[3 * m],
+                s.spring[3 * m + 1], s.spring[3 * m + 2]);
   }
   springs.finish(static_cast<int>(n));
   restore_springs(0, nf);

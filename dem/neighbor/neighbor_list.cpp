@@ -188,12 +188,10 @@ void NeighborBuilder::finish(bool floor_wall, int threads, NeighborList& out) {
     std::fill(out.base_owner.begin() + out.base_row[i],
               out.base_owner.begin() + out.base_row[i + 1], i);
   }
-  out.xi_x.assign(ns, 0.0);
-  out.xi_y.assign(ns, 0.0);
-  out.xi_z.assign(ns, 0.0);
-  out.bxi_x.assign(nb, 0.0);
-  out.bxi_y.assign(nb, 0.0);
-  out.bxi_z.assign(nb, 0.0);
+  // The springs are the caller's to set, every slot (the engine restores them, zero where a
+  // pair has none, each thread its own rows): no serial pass clears them here.
+  for (auto* xi : {&out.xi_x, &out.xi_y, &out.xi_z}) xi->resize(ns);
+  for (auto* xi : {&out.bxi_x, &out.bxi_y, &out.bxi_z}) xi->resize(nb);
 
   // Row ranges with about equal work (a slot costs about as much as integrating a particle).
   threads = std::max(1, threads);

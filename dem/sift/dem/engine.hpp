@@ -145,20 +145,21 @@ class Engine {
   void restore_state(const State& s);
 
  private:
-  // A rebuild in phases, so that the threads of a parallel region share all but the middle
-  // ones: save_springs (each thread its own rows), rebuild_begin (one thread), the builder's
-  // rows (each thread a range), assemble_lists (one thread), restore_springs (each thread its
+  // A rebuild in phases, so that the threads of a parallel region share all but two: 
+  // rebuild_begin (one thread), save_springs and the builder's rows (each thread its own old
+  // rows and a range of new ones), assemble_lists (one thread), restore_springs (each thread its
   // own rows of the new list). rebuild() runs them all on one thread.
   void rebuild();
-  // The touching pairs' springs of rows [begin, end) kept by id into shard `shard`: the slots
-  // are about to be renumbered.
+  // The touching pairs' springs of rows [begin, end) of the old list, kept into shard `shard`
+  // by the pair's new internal indices (new_index_): the slots are about to be renumbered, and
+  // restore_springs then reads the store in row order, near in memory, where ids were random.
   void save_springs(int shard, int begin, int end);
-  // Springs collected, wrap, re-sort, reference flow, bin (one thread); `step` is the step
-  // the current positions belong to.
+  // Wrap, re-sort (new_index_), reference flow, bin (one thread); `step` is the step the
+  // current positions belong to.
   void rebuild_begin(int ranges, long long step);
   void set_reference_velocities();  // ur_, vr_ from flow_ at the reference heights
   void set_skin(double skin);       // skin_ and cutoff_
-  void assemble_lists();            // the builder's ranges joined, thread partition, ghosts
+  void assemble_lists();            // springs collected, the builder's ranges joined, thread partition, ghosts
   void restore_springs(int begin, int end);  // rows [begin, end) of the new list
   void finish_lists();
   void build_lists_and_extend();
@@ -192,7 +193,8 @@ class Engine {
   ForceAccumulator acc_;    // the pair loop's sums (particles, then ghosts), copied into p_
   NeighborList nl_;
   NeighborBuilder builder_;
-  SpringStore pending_springs_;  // springs by id across a rebuild
+  SpringStore pending_springs_;  // springs by internal index across a rebuild
+  std::vector<int> new_index_;   // flowing particle's index after the last re-sort, by old index
   std::vector<double> xr_, yr_, zr_;        // positions at the last build, internal order
   FlowReference flow_;                      // the reference flow of the last build ...
   std::vector<double> ur_, vr_;             // ... at each flowing particle's reference height

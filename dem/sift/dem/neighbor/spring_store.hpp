@@ -1,7 +1,9 @@
 #pragma once
-// Tangential springs keyed by the pair's public ids, so that history survives a neighbour-list
-// rebuild (slots are renumbered) and a checkpoint (slots are not stored). A spring belongs to an
-// oriented pair: xi_ji = -xi_ij exactly, so flipping the orientation is exact.
+// Tangential springs keyed by a pair of particle keys, so that history survives a neighbour-list
+// rebuild (slots are renumbered) and a checkpoint (slots are not stored). The engine keys them
+// by the particles' internal indices after the rebuild's re-sort (so the new rows read the store
+// in order) and converts a checkpoint's ids to those. A spring belongs to an oriented pair:
+// xi_ji = -xi_ij exactly, so flipping the orientation is exact.
 #include <vector>
 
 namespace sift::dem {
@@ -19,7 +21,7 @@ class SpringStore {
   // Empties one shard (its thread may do so while others add to theirs).
   void clear(int shard) { shards_[shard].clear(); }
 
-  // Collect (id_i, id_j, xi oriented for i) records; one thread per shard at a time.
+  // Collect (key_i, key_j, xi oriented for i) records; one thread per shard at a time.
   void add(int shard, int id_i, int id_j, double x, double y, double z) {
     if (id_i < id_j) {
       shards_[shard].push_back({id_i, id_j, x, y, z});
@@ -28,7 +30,7 @@ class SpringStore {
     }
   }
 
-  void finish(int n_ids) {
+  void finish(int n_ids) {  // keys in [0, n_ids)
     start_.assign(n_ids + 1, 0);
     std::size_t n = 0;
     for (const auto& s : shards_) {
@@ -42,7 +44,7 @@ class SpringStore {
       for (const auto& r : s) sorted_[fill_[r.lo]++] = r;
   }
 
-  // The spring of the oriented pair (id_i, id_j), or false if it has none.
+  // The spring of the oriented pair (key_i, key_j), or false if it has none.
   bool find(int id_i, int id_j, double& x, double& y, double& z) const {
     const bool flip = id_i > id_j;
     const int lo = flip ? id_j : id_i, hi = flip ? id_i : id_j;
