@@ -72,6 +72,10 @@ void Engine::restore_state(const State& s) {
     fail("flowing-particle arrays must match " + std::to_string(nf) + " flowing particles");
   if (s.spring_i.size() != s.spring_j.size() || s.spring.size() != 3 * s.spring_i.size())
     fail("spring arrays must have matching sizes");
+  for (std::size_t m = 0; m < s.spring_i.size(); ++m)
+    if (s.spring_i[m] < 0 || s.spring_i[m] >= static_cast<int>(n) || s.spring_j[m] < 0 ||
+        s.spring_j[m] >= static_cast<int>(n))
+      fail("spring ids out of range");
   {
     bool ok = s.flow_vx.size() == s.flow_z.size() && s.flow_vy.size() == s.flow_z.size() &&
               s.flow_step >= 0 && s.flow_step <= s.step;
@@ -137,13 +141,9 @@ void Engine::restore_state(const State& s) {
   for (std::size_t k = 0; k < n; ++k) internal_of_id[p_.id[k]] = static_cast<int>(k);
   SpringStore& springs = pending_springs_;
   springs.reset(threads_);
-  for (std::size_t m = 0; m < s.spring_i.size(); ++m) {
-    if (s.spring_i[m] < 0 || s.spring_i[m] >= static_cast<int>(n) || s.spring_j[m] < 0 ||
-        s.spring_j[m] >= static_cast<int>(n))
-      fail("spring ids out of range");
+  for (std::size_t m = 0; m < s.spring_i.size(); ++m)
     springs.add(0, internal_of_id[s.spring_i[m]], internal_of_id[s.spring_j[m]], s.spring[3 * m],
                 s.spring[3 * m + 1], s.spring[3 * m + 2]);
-  }
   springs.finish(static_cast<int>(n));
   restore_springs(0, nf);
   t_ = s.t;

@@ -32,15 +32,21 @@ struct RunCost {
   static constexpr double step_gain = 1.78;
   static constexpr double gain_from_particles = 1100, full_gain_particles = 6000;
   static constexpr double build_penalty = 1.45;
-  // A 2-core Zen 3 without AVX-512 (AVX2), with the engine of 2026-12-18 (the first pass of the
-  // pair loop in AVX2, the adaptive skin, the fused kicks): the steps' and the builds' costs
-  // above times these, on one thread and on two, fitted exactly to four runs there (one thread:
-  // the quick case and the soft paper case to 4 s; two threads: the soft and the stiff paper
-  // case to 4 s) and checked against the demo on two threads (docs/performance.md, "The first
-  // pass in AVX2, the adaptive skin"). The builds' term carries the soft flow's extra cost per
-  // step (it is a fit, as above). The AVX-512 costs above are from the engine before those
-  // changes, which were not measured there: this host's estimates are now below that host's.
-  static constexpr double avx2_step[2] = {0.93, 0.78}, avx2_build[2] = {2.05, 1.19};
+  // A 2-core Zen 3 without AVX-512 (AVX2), with the engine of 2026-12-18, second session (the
+  // pair loop's sums in per-particle records, springs kept by index across builds): the steps'
+  // and the builds' costs above times these, on one thread and on two (docs/performance.md,
+  // "sift check on this engine; the paper cases' runs"). Two threads: fitted exactly to the soft and the stiff paper
+  // case to 4 s. One thread: the previous engine's fit (the quick case and the soft paper case
+  // to 4 s) scaled by the soft case's measured change, 224.0 s against 248.0 s (an exact fit to
+  // this engine's two runs gave a stiff 4-s run 25% below the bench's 2-to-1-thread ratio). The
+  // builds' term carries the soft flow's extra cost per step (it is a fit, as above). Two
+  // threads gain here from avx2_gain_from_particles (the quick case's 373 particles, where two
+  // threads ran at 0.82 of one thread's speed) to avx2_full_gain_particles (the demo's 1 107, whose 2-thread run the records made 1.5x
+  // faster: fewer lines cross between the cores). The AVX-512 costs above are from an engine
+  // before these changes, which were not measured there: this host's estimates are below that
+  // host's.
+  static constexpr double avx2_step[2] = {0.84, 0.75}, avx2_build[2] = {1.85, 1.00};
+  static constexpr double avx2_gain_from_particles = 373, avx2_full_gain_particles = 1107;
 };
 
 // The skin the runs settle at, and what it changes. The costs above were measured at skin
@@ -83,8 +89,11 @@ DemWork estimated_dem_work(const Case& c, EstimateHost host) {
   // More than two threads were never measured here: counted as two.
   double step_gain = 1.0, build_factor = 1.0;
   if (d.threads > 1) {
-    const double span = RunCost::full_gain_particles - RunCost::gain_from_particles;
-    const double ramp = std::clamp((n - RunCost::gain_from_particles) / span, 0.0, 1.0);
+    const double from =
+        host.avx512 ? RunCost::gain_from_particles : RunCost::avx2_gain_from_particles;
+    const double full =
+        host.avx512 ? RunCost::full_gain_particles : RunCost::avx2_full_gain_particles;
+    const double ramp = std::clamp((n - from) / (full - from), 0.0, 1.0);
     step_gain = 1.0 + (RunCost::step_gain - 1.0) * ramp;
     build_factor = RunCost::build_penalty;
   }

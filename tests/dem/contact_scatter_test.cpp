@@ -1,10 +1,11 @@
 // The pair loop's last pass (force/contact_scatter.hpp), against a direct loop over six plain
-// arrays in batch order (f_i += f, t_i = t_i - l_i m in one rounding, and the opposite onto the
-// partner): random batches of every fill 0..capacity (so every tail length), rows of several
-// contacts, partners among the particles and ghost entries, some partners that are row owners
-// of the same batch. Both forms are checked: the vector one (AVX2 builds; without Record) and
-// the scalar one (with Record), bit for bit against the direct loop, and the springs and the
-// recorded forces land at their slots.
+// arrays in batch order (f_i += f, t_i = t_i - l_i m as minus_product rounds it, and the
+// opposite onto the partner): random batches of fills 0..12, then every 13th, and the full
+// capacity (so every tail length), rows of several contacts, partners among the particles and
+// ghost entries, and in every group of four a partner that is another lane's row owner and two
+// lanes with the same partner. Both forms are checked: the vector one (AVX2 builds; without
+// Record) and the scalar one (with Record), bit for bit against the direct loop, and the
+// springs and the recorded forces land at their slots.
 #include "sift/dem/force/contact_scatter.hpp"
 
 #include <catch2/catch.hpp>
@@ -40,6 +41,10 @@ Case make_case(std::mt19937_64& rng, int n) {
     c.b.i[q] = owner;
     c.b.k[q] = slot;
     int w = entry(rng);
+    // Collisions inside one group of four lanes: lane 1 writes to lane 0's row owner, lane 3
+    // to lane 2's partner (the vector form must apply them in lane order).
+    if (q % 4 == 1 && c.b.i[q - 1] != owner) w = c.b.i[q - 1];
+    if (q % 4 == 3) w = c.write[c.b.k[q - 1]];
     if (w == owner) w = (w + 1) % n_entries;
     c.write[slot] = w;
     c.b.sx[q] = u(rng), c.b.sy[q] = u(rng), c.b.sz[q] = u(rng);
@@ -76,13 +81,13 @@ void direct(const Case& c, Sums& s, std::vector<double> xi[3]) {
     for (int d = 0; d < 3; ++d) {
       xi[d][k] = spring[d];
       s.f[d][i] += f[d];
-      s.t[d][i] = std::fma(-o.li[q], m[d], s.t[d][i]);
+      s.t[d][i] = minus_product(s.t[d][i], o.li[q], m[d]);
     }
     if (Reaction) {
       const int j = c.write[k];
       for (int d = 0; d < 3; ++d) {
         s.f[d][j] -= f[d];
-        s.t[d][j] = std::fma(-o.lj[q], m[d], s.t[d][j]);
+        s.t[d][j] = minus_product(s.t[d][j], o.lj[q], m[d]);
       }
     }
   }
@@ -112,7 +117,10 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
 template <bool Reaction>
 void check_all_fills() {
   std::mt19937_64 rng(Reaction ? 11 : 12);
-  for (int n = 0; n <= ContactBatch::capacity; n += (n < 12 ? 1 : 13)) {
+  std::vector<int> fills;
+  for (int n = 0; n < ContactBatch::capacity; n += (n < 12 ? 1 : 13)) fills.push_back(n);
+  fills.push_back(ContactBatch::capacity);
+  for (int n : fills) {
     const Case c = make_case(rng, n);
     const Sums s0 = start(rng);
     Sums want = s0, vec = s0, scal = s0;
@@ -135,6 +143,7 @@ void check_all_fills() {
     }
     for (int q = 0; q < n; ++q) {
       CHECK(rec[0][c.b.k[q]] == c.o.fx[q]);
+      CHECK(rec[1][c.b.k[q]] == c.o.fy[q]);
       CHECK(rec[2][c.b.k[q]] == c.o.fz[q]);
     }
     // The sums moved where contacts were (the check is not vacuous).

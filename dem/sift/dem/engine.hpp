@@ -145,7 +145,7 @@ class Engine {
   void restore_state(const State& s);
 
  private:
-  // A rebuild in phases, so that the threads of a parallel region share all but two: 
+  // A rebuild in phases, so that the threads of a parallel region share all but two:
   // rebuild_begin (one thread), save_springs and the builder's rows (each thread its own old
   // rows and a range of new ones), assemble_lists (one thread), restore_springs (each thread its
   // own rows of the new list). rebuild() runs them all on one thread.
@@ -159,7 +159,8 @@ class Engine {
   void rebuild_begin(int ranges, long long step);
   void set_reference_velocities();  // ur_, vr_ from flow_ at the reference heights
   void set_skin(double skin);       // skin_ and cutoff_
-  void assemble_lists();            // springs collected, the builder's ranges joined, thread partition, ghosts
+  // The springs collected, the builder's ranges joined, thread partition, ghosts.
+  void assemble_lists();
   void restore_springs(int begin, int end);  // rows [begin, end) of the new list
   void finish_lists();
   void build_lists_and_extend();

@@ -8,15 +8,25 @@
 // stores in one cache line; the scalar form of the same pass took 43% of the pair loop's time
 // on the soft paper scene, most of it in six loads and stores per particle through six arrays.
 // Four contacts' results are transposed from the batch's arrays into records at a time. The
-// arithmetic is the scalar form's, component by component (a sum, or one rounding of
-// t - l m), and the contacts are applied in batch order, so both forms give the same sums bit
-// for bit; the scalar one finishes what does not fill a vector.
+// arithmetic is the scalar form's, component by component (a sum, or minus_product), and the
+// contacts are applied in batch order, so both forms give the same sums bit for bit; the
+// scalar one finishes what does not fill a vector.
 #include "sift/dem/force/force_accumulator.hpp"
 #include "sift/dem/force/touching_batch.hpp"
 
 #include <cmath>
 
 namespace sift::dem {
+
+// t - l m as the pair loop has always summed a torque: one rounding where the target has FMA
+// (GCC contracts the expression there, and the vector form uses vfnmadd), two otherwise.
+inline double minus_product(double t, double l, double m) {
+#ifdef __FMA__
+  return std::fma(-l, m, t);
+#else
+  return t - l * m;
+#endif
+}
 
 // Per-slot copy of the last contact forces, for listing contacts (only when recording).
 struct SlotRecord {
@@ -49,17 +59,17 @@ inline void scatter_contact(const ContactBatch& b, const ContactResults& o, int 
   ri[0] += o.fx[q];
   ri[1] += o.fy[q];
   ri[2] += o.fz[q];
-  ri[t] = std::fma(-o.li[q], o.mx[q], ri[t]);
-  ri[t + 1] = std::fma(-o.li[q], o.my[q], ri[t + 1]);
-  ri[t + 2] = std::fma(-o.li[q], o.mz[q], ri[t + 2]);
+  ri[t] = minus_product(ri[t], o.li[q], o.mx[q]);
+  ri[t + 1] = minus_product(ri[t + 1], o.li[q], o.my[q]);
+  ri[t + 2] = minus_product(ri[t + 2], o.li[q], o.mz[q]);
   if constexpr (Reaction) {
     double* __restrict rj = acc + s * static_cast<long>(write[k]);
     rj[0] -= o.fx[q];
     rj[1] -= o.fy[q];
     rj[2] -= o.fz[q];
-    rj[t] = std::fma(-o.lj[q], o.mx[q], rj[t]);
-    rj[t + 1] = std::fma(-o.lj[q], o.my[q], rj[t + 1]);
-    rj[t + 2] = std::fma(-o.lj[q], o.mz[q], rj[t + 2]);
+    rj[t] = minus_product(rj[t], o.lj[q], o.mx[q]);
+    rj[t + 1] = minus_product(rj[t + 1], o.lj[q], o.my[q]);
+    rj[t + 2] = minus_product(rj[t + 2], o.lj[q], o.mz[q]);
   }
   if constexpr (Record) {
     rec.fx[k] = o.fx[q];

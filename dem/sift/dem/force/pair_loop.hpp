@@ -63,26 +63,9 @@ double contact_rows(const ForceView<Law>& v, int begin, int end, const int* row,
 
   const TouchingInputs in{v.p4, s, L, W};
   ContactBatch b;
-  const int* __restrict ci = b.i;
-  const int* __restrict cj = b.j;
-  const int* __restrict cp = b.type;
-  const double* __restrict cdx = b.dx;
-  const double* __restrict cdy = b.dy;
-  const double* __restrict cdz = b.dz;
-  double* __restrict sx = b.sx;
-  double* __restrict sy = b.sy;
-  double* __restrict sz = b.sz;
   constexpr int batch = ContactBatch::capacity;
   static_assert(batch >= max_row, "a batch must hold the longest row");
   ContactResults o;
-  double* __restrict ofx = o.fx;
-  double* __restrict ofy = o.fy;
-  double* __restrict ofz = o.fz;
-  double* __restrict omx = o.mx;
-  double* __restrict omy = o.my;
-  double* __restrict omz = o.mz;
-  double* __restrict oli = o.li;
-  double* __restrict olj = o.lj;
   double worst = -std::numeric_limits<double>::infinity();
 
   int i = begin;
@@ -96,43 +79,63 @@ double contact_rows(const ForceView<Law>& v, int begin, int end, const int* row,
     i = last;
     const int n = b.n;
 
-    // Pass 2: the law over the batch.
+    // Pass 2: the law over the batch. Its restrict-qualified views of the batch and of the
+    // results live in this block only: passes 1 and 3 reach the same arrays through b and o.
+    {
+      const int* __restrict ci = b.i;
+      const int* __restrict cj = b.j;
+      const int* __restrict cp = b.type;
+      const double* __restrict cdx = b.dx;
+      const double* __restrict cdy = b.dy;
+      const double* __restrict cdz = b.dz;
+      double* __restrict sx = b.sx;
+      double* __restrict sy = b.sy;
+      double* __restrict sz = b.sz;
+      double* __restrict ofx = o.fx;
+      double* __restrict ofy = o.fy;
+      double* __restrict ofz = o.fz;
+      double* __restrict omx = o.mx;
+      double* __restrict omy = o.my;
+      double* __restrict omz = o.mz;
+      double* __restrict oli = o.li;
+      double* __restrict olj = o.lj;
 #pragma omp simd reduction(max : worst)
-    for (int q = 0; q < n; ++q) {
-      const int pi = ci[q], j = cj[q];
-      const double ai = a[pi], aj = a[j];
-      const double r = std::sqrt(squared_distance(cdx[q], cdy[q], cdz[q])), inv = 1.0 / r;
-      const double nx = cdx[q] * inv, ny = cdy[q] * inv, nz = cdz[q] * inv;
-      const double delta = ai + aj - r;
-      const double li = ai - 0.5 * delta, lj = aj - 0.5 * delta;  // torque
-      const double ui = ai - vlo * delta, uj = aj - vlo * delta;  // surface velocity
-      double ox = ui * wx[pi], oy = ui * wy[pi], oz = ui * wz[pi];
-      double rvx = vx[pi], rvy = vy[pi], rvz = vz[pi];
-      if constexpr (Reaction) {
-        ox += uj * wx[j];
-        oy += uj * wy[j];
-        oz += uj * wz[j];
-        rvx -= vx[j];
-        rvy -= vy[j];
-        rvz -= vz[j];
+      for (int q = 0; q < n; ++q) {
+        const int pi = ci[q], j = cj[q];
+        const double ai = a[pi], aj = a[j];
+        const double r = std::sqrt(squared_distance(cdx[q], cdy[q], cdz[q])), inv = 1.0 / r;
+        const double nx = cdx[q] * inv, ny = cdy[q] * inv, nz = cdz[q] * inv;
+        const double delta = ai + aj - r;
+        const double li = ai - 0.5 * delta, lj = aj - 0.5 * delta;  // torque
+        const double ui = ai - vlo * delta, uj = aj - vlo * delta;  // surface velocity
+        double ox = ui * wx[pi], oy = ui * wy[pi], oz = ui * wz[pi];
+        double rvx = vx[pi], rvy = vy[pi], rvz = vz[pi];
+        if constexpr (Reaction) {
+          ox += uj * wx[j];
+          oy += uj * wy[j];
+          oz += uj * wz[j];
+          rvx -= vx[j];
+          rvy -= vy[j];
+          rvz -= vz[j];
+        }
+        rvx -= oy * nz - oz * ny;
+        rvy -= oz * nx - ox * nz;
+        rvz -= ox * ny - oy * nx;
+        TangentialSpring xi{sx[q], sy[q], sz[q]};
+        const ContactForce f =
+            Law::evaluate(params[cp[q]], ContactGeometry{delta, nx, ny, nz, rvx, rvy, rvz}, xi, dt);
+        sx[q] = xi.x, sy[q] = xi.y, sz[q] = xi.z;
+        const double fn = f.normal, ftx = f.tx, fty = f.ty, ftz = f.tz;
+        ofx[q] = fn * nx + ftx;
+        ofy[q] = fn * ny + fty;
+        ofz[q] = fn * nz + ftz;
+        omx[q] = ny * ftz - nz * fty;
+        omy[q] = nz * ftx - nx * ftz;
+        omz[q] = nx * fty - ny * ftx;
+        oli[q] = li;
+        olj[q] = lj;
+        worst = std::max(worst, delta / (2.0 * std::min(ai, aj)));
       }
-      rvx -= oy * nz - oz * ny;
-      rvy -= oz * nx - ox * nz;
-      rvz -= ox * ny - oy * nx;
-      TangentialSpring xi{sx[q], sy[q], sz[q]};
-      const ContactForce f =
-          Law::evaluate(params[cp[q]], ContactGeometry{delta, nx, ny, nz, rvx, rvy, rvz}, xi, dt);
-      sx[q] = xi.x, sy[q] = xi.y, sz[q] = xi.z;
-      const double fn = f.normal, ftx = f.tx, fty = f.ty, ftz = f.tz;
-      ofx[q] = fn * nx + ftx;
-      ofy[q] = fn * ny + fty;
-      ofz[q] = fn * nz + ftz;
-      omx[q] = ny * ftz - nz * fty;
-      omy[q] = nz * ftx - nx * ftz;
-      omz[q] = nx * fty - ny * ftx;
-      oli[q] = li;
-      olj[q] = lj;
-      worst = std::max(worst, delta / (2.0 * std::min(ai, aj)));
     }
 
     // Pass 3: springs back, forces and torques onto both particles.

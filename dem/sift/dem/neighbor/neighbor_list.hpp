@@ -75,8 +75,9 @@ class NeighborBuilder {
   int ranges() const { return static_cast<int>(range_.size()); }
   // The rows of range r (of ranges()): [n_flow r / ranges, n_flow (r + 1) / ranges).
   void rows(int r);
-  // Springs are zeroed; the caller transfers history afterwards. Throws std::runtime_error for
-  // a row longer than max_row (a collapsed packing).
+  // The springs are sized but not set: the caller sets every slot afterwards (the engine
+  // restores the history and zeroes the rest, each thread its own rows). Throws
+  // std::runtime_error for a row longer than max_row (a collapsed packing).
   void finish(bool floor_wall, int threads, NeighborList& out);
 
  private:
