@@ -189,12 +189,16 @@ void Engine::build_lists_and_extend() {
 
 void Engine::rebuild() {
   const int old_rows = static_cast<int>(nl_.row.size()) - 1;  // -1: the first build
+  const int nf = p_.n_flow;
   pending_springs_.reset(threads_);
-  rebuild_begin(1, step_);
+  sort_for_rebuild(1, step_);
+  permute_share(0, 1);
   save_springs(0, 0, old_rows);
+  reference_and_bin(1, step_);
+  reference_velocities(0, nf);
   builder_.rows(0);
   assemble_lists();
-  restore_springs(0, p_.n_flow);
+  restore_springs(0, nf);
 }
 
 void Engine::save_springs(int shard, int begin, int end) {
@@ -212,8 +216,9 @@ void Engine::save_springs(int shard, int begin, int end) {
   }
 }
 
-void Engine::rebuild_begin(int ranges, long long step) {
+void Engine::sort_for_rebuild(int threads, long long step) {
   const int nf = p_.n_flow;
+  const std::size_t n = p_.size();
 
   // Wrap into the box, then sort the flowing particles by cell (locality in the loops). The
   // wraps' share of the potential energy is kept so that Energy sees unwrapped positions.
@@ -226,21 +231,55 @@ void Engine::rebuild_begin(int ranges, long long step) {
   // The skin of this build, from how long the last list lasted (flow_ is still the last build's).
   if (params_.adaptive_skin && step > flow_.bound.step)
     set_skin(AdaptiveSkin{params_.skin}.next(skin_, step - flow_.bound.step));
-  const std::vector<int> perm = cell_order(p_, box_, cutoff_);
-  p_.permute_prefix(perm);
+  order_ = cell_order(p_, box_, cutoff_);
   new_index_.resize(nf);
-  for (int k = 0; k < nf; ++k) new_index_[perm[k]] = k;
-  for (auto* w : {&wxi_x_, &wxi_y_, &wxi_z_}) {
-    std::vector<double> tmp(nf);
-    for (int k = 0; k < nf; ++k) tmp[k] = (*w)[perm[k]];
-    *w = std::move(tmp);
+  for (int k = 0; k < nf; ++k) new_index_[order_.order[k]] = k;
+
+  // What permute_share needs, allocated here so that nothing allocates in the shared phase.
+  permuted_.clear();
+  for (auto* v : p_.doubles()) permuted_.push_back(v);
+  for (auto* v : {&wxi_x_, &wxi_y_, &wxi_z_}) permuted_.push_back(v);
+  permute_scratch_.resize(threads);
+  for (auto& w : permute_scratch_) w.resize(nf);
+  permute_int_scratch_.resize(nf);
+  xr_.resize(n);
+  yr_.resize(n);
+  zr_.resize(n);
+  ur_.resize(nf);
+  vr_.resize(nf);
+}
+
+// Array a of the re-sort goes to thread a % threads; the positions also become the reference
+// positions (xr_, yr_, zr_), by the thread that permuted them. The integer arrays are the last
+// thread's: it has one double array fewer wherever the count does not divide.
+void Engine::permute_share(int thread, int threads) {
+  const int nf = p_.n_flow;
+  const int* __restrict perm = order_.order.data();
+  double* __restrict tmp = permute_scratch_[thread].data();
+  for (std::size_t a = thread; a < permuted_.size(); a += threads) {
+    std::vector<double>& v = *permuted_[a];
+    for (int k = 0; k < nf; ++k) tmp[k] = v[perm[k]];
+    std::copy(tmp, tmp + nf, v.begin());
+    std::vector<double>* ref = &v == &p_.x ? &xr_ : &v == &p_.y ? &yr_ : &v == &p_.z ? &zr_ : nullptr;
+    if (ref) std::copy(v.begin(), v.end(), ref->begin());
   }
-  xr_ = p_.x;
-  yr_ = p_.y;
-  zr_ = p_.z;
+  if (thread == threads - 1) {
+    int* __restrict itmp = permute_int_scratch_.data();
+    for (auto* v : {&p_.species, &p_.id}) {
+      for (int k = 0; k < nf; ++k) itmp[k] = (*v)[perm[k]];
+      std::copy(itmp, itmp + nf, v->begin());
+    }
+  }
+}
+
+void Engine::reference_and_bin(int ranges, long long step) {
   flow_ = FlowReference::measure(p_, flow_bin, step);
-  set_reference_velocities();
-  builder_.prepare(p_, xr_.data(), yr_.data(), zr_.data(), box_, skin_, ranges);
+  flow_.finish(p_);
+  builder_.prepare(p_, xr_.data(), yr_.data(), zr_.data(), box_, skin_, ranges, &order_);
+}
+
+void Engine::reference_velocities(int begin, int end) {
+  for (int i = begin; i < end; ++i) flow_.at(zr_[i], ur_[i], vr_[i]);
 }
 
 void Engine::set_skin(double skin) {
@@ -253,7 +292,7 @@ void Engine::set_reference_velocities() {
   flow_.finish(p_);
   ur_.resize(nf);
   vr_.resize(nf);
-  for (int i = 0; i < nf; ++i) flow_.at(zr_[i], ur_[i], vr_[i]);
+  reference_velocities(0, nf);
 }
 
 void Engine::assemble_lists() {
@@ -514,40 +553,51 @@ void Engine::advance_impl(long long n) {
       double worst = 0.0;
       for (double m : moved) worst = std::max(worst, m);  // +inf: a non-finite state
       if (!std::isfinite(worst) || !bound.holds(std::sqrt(worst), tau, skin, cutoff, box_)) {
-        // The rebuild: thread 0 re-sorts and bins; every thread saves the springs of its own
-        // rows of the old list (by the particles' new indices) and finds the partners of its
-        // share of the new rows; thread 0 assembles the lists; every thread restores the
-        // springs of its own new rows (which only it reads in the force loop, so no barrier
-        // follows).
-        if (t == 0) {
-          try {
-            check_state(worst);
-            rebuild_begin(threads_, step);
-          } catch (...) {
-            error = std::current_exception();
+        // The rebuild, in six phases between barriers: thread 0 wraps and finds the new
+        // order; every thread permutes its share of the arrays and saves the springs of its
+        // own rows of the old list (by the particles' new indices); thread 0 measures the
+        // reference flow and bins; every thread sets its share of the reference velocities
+        // and finds the partners of its share of the new rows; thread 0 assembles the lists;
+        // every thread restores the springs of its own new rows (which only it reads in the
+        // force loop, so no barrier follows). One thread works alone only where the work is
+        // a scan that cannot be split without changing its order.
+        auto alone = [&](auto&& work) {
+          if (t == 0 && !error) {
+            try {
+              work();
+            } catch (...) {
+              error = std::current_exception();
+            }
           }
-        }
-        barrier.arrive_and_wait();
+          barrier.arrive_and_wait();
+        };
+        alone([&] {
+          check_state(worst);
+          sort_for_rebuild(threads_, step);
+        });
         if (!error) {
+          permute_share(t, threads_);
           try {
             pending_springs_.clear(t);
             save_springs(t, nl_.part[t], nl_.part[t + 1]);
           } catch (...) {
             save_error[t] = std::current_exception();  // std::bad_alloc
           }
+        }
+        barrier.arrive_and_wait();
+        alone([&] {
+          for (const auto& e : save_error)
+            if (e) std::rethrow_exception(e);
+          reference_and_bin(threads_, step);
+        });
+        if (!error) {
+          const int nf = p_.n_flow;
+          reference_velocities(static_cast<int>(static_cast<long long>(nf) * t / threads_),
+                               static_cast<int>(static_cast<long long>(nf) * (t + 1) / threads_));
           builder_.rows(t);
         }
         barrier.arrive_and_wait();
-        if (t == 0 && !error) {
-          try {
-            for (const auto& e : save_error)
-              if (e) std::rethrow_exception(e);
-            assemble_lists();
-          } catch (...) {
-            error = std::current_exception();
-          }
-        }
-        barrier.arrive_and_wait();
+        alone([&] { assemble_lists(); });
         if (error) break;
         restore_springs(nl_.part[t], nl_.part[t + 1]);
       }

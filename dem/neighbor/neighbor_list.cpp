@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -40,24 +41,32 @@ void bin(const CellGrid& g, const double* xr, const double* yr, const double* zr
 
 }  // namespace
 
-std::vector<int> cell_order(const Particles& p, Box box, double cutoff) {
-  const CellGrid g = grid_for(p, p.z.data(), box, cutoff);
-  std::vector<int> start, members;
-  bin(g, p.x.data(), p.y.data(), p.z.data(), 0, p.n_flow, start, members);
-  return members;
+CellOrder cell_order(const Particles& p, Box box, double cutoff) {
+  CellOrder o;
+  o.grid = grid_for(p, p.z.data(), box, cutoff);
+  bin(o.grid, p.x.data(), p.y.data(), p.z.data(), 0, p.n_flow, o.start, o.order);
+  return o;
 }
 
 void NeighborBuilder::prepare(const Particles& p, const double* xr, const double* yr,
-                              const double* zr, Box box, double skin, int ranges) {
+                              const double* zr, Box box, double skin, int ranges,
+                              const CellOrder* sorted_by) {
   p_ = &p;
   xr_ = xr, yr_ = yr, zr_ = zr;
   box_ = box;
   skin_ = skin;
   const int nf = p.n_flow, n = static_cast<int>(p.size());
   grid_ = grid_for(p, zr, box, 2.0 * max_radius(p) + skin);
-  bin(grid_, xr, yr, zr, 0, nf, fstart_, fmem_);
-  sorted_ = true;
-  for (int m = 0; m < nf && sorted_; ++m) sorted_ = fmem_[m] == m;
+  if (sorted_by && sorted_by->grid == grid_ && static_cast<int>(sorted_by->order.size()) == nf) {
+    fstart_ = sorted_by->start;
+    fmem_.resize(nf);
+    std::iota(fmem_.begin(), fmem_.end(), 0);
+    sorted_ = true;
+  } else {
+    bin(grid_, xr, yr, zr, 0, nf, fstart_, fmem_);
+    sorted_ = true;
+    for (int m = 0; m < nf && sorted_; ++m) sorted_ = fmem_[m] == m;
+  }
   bin(grid_, xr, yr, zr, nf, n, bstart_, bmem_);
   range_.resize(std::max(1, ranges));
   const int nr = static_cast<int>(range_.size());
@@ -129,7 +138,7 @@ void NeighborBuilder::rows(int r) {
     for (int a = 0; a < mx; ++a)
       for (int b = 0; b < my; ++b) {
         // The cells z0..z1 of this column are one index range (z fastest), and the flowing
-        // particles are sorted by cell (Engine::rebuild_begin), so their members are the
+        // particles are sorted by cell (Engine::sort_for_rebuild), so their members are the
         // indices [fstart_[c0], fstart_[c1 + 1]): one run. The half list wants j > i only, so a
         // run starts above i (with the particles sorted by cell, the columns below i's are
         // skipped whole: half the distance tests are never made).

@@ -65,18 +65,21 @@ Truth brute_force(const Particles& p, Box box) {
   return t;
 }
 
-NeighborList build(const Particles& p, Box box, int ranges) {
+NeighborList build(const Particles& p, Box box, int ranges, const CellOrder* sorted_by = nullptr) {
   NeighborBuilder b;
-  b.prepare(p, p.x.data(), p.y.data(), p.z.data(), box, skin, ranges);
+  b.prepare(p, p.x.data(), p.y.data(), p.z.data(), box, skin, ranges, sorted_by);
   for (int r = 0; r < b.ranges(); ++r) b.rows(r);
   NeighborList out;
   b.finish(false, 2, out);
   return out;
 }
 
-void sort_by_cell(Particles& p, Box box) {
-  p.permute_prefix(cell_order(p, box, 1.5 + skin));  // the builder's grid: a_max = 0.75
+// Returns the re-sort, whose binning the builder may take instead of its own.
+CellOrder sort_by_cell(Particles& p, Box box, double cutoff = 1.5 + skin) {
+  CellOrder o = cell_order(p, box, cutoff);  // the builder's grid: a_max = 0.75
+  p.permute_prefix(o.order);
   std::iota(p.id.begin(), p.id.end(), 0);  // ids follow the new order, as brute force does
+  return o;
 }
 
 }  // namespace
@@ -125,4 +128,29 @@ TEST_CASE("neighbour lists hold exactly the pairs within the skin, sorted or not
         ++cases;
       }
   CHECK(cases == 20);
+}
+
+// The engine hands the builder the re-sort's binning (its cell starts, the particles being in
+// its order) instead of binning them again: the lists must be those of the builder's own
+// binning, slot for slot, and a re-sort in another grid (a coarser cutoff) must not be taken.
+TEST_CASE("neighbour lists from the re-sort's binning are those of the builder's own",
+          "[dem][neighbor]") {
+  for (double sort_cutoff : {1.5 + skin, 2.5})
+    for (unsigned seed : {3u, 4u}) {
+      Particles p = scatter(300, 90, 12.0, 5.5, 4.0, seed);
+      const Box box{12.0, 5.5};
+      const CellOrder order = sort_by_cell(p, box, sort_cutoff);
+      INFO("re-sorted with cutoff " << sort_cutoff << ", seed " << seed);
+      const NeighborList own = build(p, box, 1), given = build(p, box, 3, &order);
+      const Truth truth = brute_force(p, box);
+      REQUIRE(truth.ambiguous == 0);
+      std::set<std::pair<int, int>> flowing;
+      for (int i = 0; i < p.n_flow; ++i)
+        for (int k = given.row[i]; k < given.row[i + 1]; ++k) flowing.insert({i, given.j[k]});
+      CHECK(flowing == truth.flowing);
+      CHECK(given.row == own.row);
+      CHECK(given.j == own.j);
+      CHECK(given.base_row == own.base_row);
+      CHECK(given.base_j == own.base_j);
+    }
 }

@@ -145,18 +145,27 @@ class Engine {
   void restore_state(const State& s);
 
  private:
-  // A rebuild in phases, so that the threads of a parallel region share all but two:
-  // rebuild_begin (one thread), save_springs and the builder's rows (each thread its own old
-  // rows and a range of new ones), assemble_lists (one thread), restore_springs (each thread its
-  // own rows of the new list). rebuild() runs them all on one thread.
+  // A rebuild in phases, so that the threads of a parallel region share all but three short
+  // scans: sort_for_rebuild (one thread), permute_share and save_springs (each thread its share
+  // of the arrays and its own rows of the old list), reference_and_bin (one thread),
+  // reference_velocities and the builder's rows (each thread a range of the new rows),
+  // assemble_lists (one thread), restore_springs (each thread its own rows of the new list).
+  // rebuild() runs them all on one thread.
   void rebuild();
   // The touching pairs' springs of rows [begin, end) of the old list, kept into shard `shard`
   // by the pair's new internal indices (new_index_): the slots are about to be renumbered, and
   // restore_springs then reads the store in row order, near in memory, where ids were random.
   void save_springs(int shard, int begin, int end);
-  // Wrap, re-sort (new_index_), reference flow, bin (one thread); `step` is the step the
-  // current positions belong to.
-  void rebuild_begin(int ranges, long long step);
+  // Wrap, skin, the new cell order (order_, new_index_) and the buffers of the phases after it,
+  // for `threads` threads; `step` is the step the current positions belong to.
+  void sort_for_rebuild(int threads, long long step);
+  // Thread `thread`'s share of the re-sort: arrays thread, thread + threads, ... (bitwise the
+  // same whatever the split: each array is copied, not summed).
+  void permute_share(int thread, int threads);
+  // The reference flow of the new order, and the partner search's cells (the re-sort's own
+  // binning where the grids agree).
+  void reference_and_bin(int ranges, long long step);
+  void reference_velocities(int begin, int end);  // ur_, vr_ of flowing particles [begin, end)
   void set_reference_velocities();  // ur_, vr_ from flow_ at the reference heights
   void set_skin(double skin);       // skin_ and cutoff_
   // The springs collected, the builder's ranges joined, thread partition, ghosts.
@@ -196,6 +205,10 @@ class Engine {
   NeighborBuilder builder_;
   SpringStore pending_springs_;  // springs by internal index across a rebuild
   std::vector<int> new_index_;   // flowing particle's index after the last re-sort, by old index
+  CellOrder order_;               // the last re-sort
+  std::vector<std::vector<double>*> permuted_;            // the arrays the re-sort permutes
+  std::vector<std::vector<double>> permute_scratch_;      // one per thread
+  std::vector<int> permute_int_scratch_;
   std::vector<double> xr_, yr_, zr_;        // positions at the last build, internal order
   FlowReference flow_;                      // the reference flow of the last build ...
   std::vector<double> ur_, vr_;             // ... at each flowing particle's reference height

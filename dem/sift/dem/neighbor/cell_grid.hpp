@@ -23,6 +23,7 @@ struct CellGrid {
     g.nz = std::max(1, static_cast<int>((z_max - z_min) / cutoff) + 1);
     return g;
   }
+  bool operator==(const CellGrid&) const = default;
   int size() const { return nx * ny * nz; }
   // Cell order: z fastest, x slowest. Particles are sorted by cell and threads own contiguous
   // index ranges, so the ranges are slabs across the chute's long axis: two threads meet at two

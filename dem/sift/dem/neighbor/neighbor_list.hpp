@@ -53,14 +53,20 @@ struct NeighborList {
 };
 
 // Sort key for spatial reordering: each flowing particle's cell in a grid of the given cutoff.
-// Returns the permutation (new position k holds old particle perm[k]) by counting sort, stable.
+// `order` is the permutation (new position k holds old particle order[k]) by counting sort,
+// stable; `start` the cells' first positions in it (CSR, grid.size() + 1 entries), which is the
+// particles' binning once they are in that order.
 // The partner search takes its contiguous path only where this grid is NeighborBuilder's own
 // (cutoff = 2 a_max + skin): true for the engine's scenes with large particles; a one-species
 // scene with size_ratio != 1 sorts in a coarser grid and takes the per-member path (slower,
 // the same lists). Making the two grids one changes such scenes' particle order, and so their
 // round-off, which flips the one-species control test (quick case at 24 deg, at the arrest
 // threshold) from steady to arrested: left for when that test has a robustly flowing scene.
-std::vector<int> cell_order(const Particles& p, Box box, double cutoff);
+struct CellOrder {
+  CellGrid grid;
+  std::vector<int> start, order;
+};
+CellOrder cell_order(const Particles& p, Box box, double cutoff);
 
 // Builds both lists in three phases, so that the threads of a parallel region share the
 // expensive middle one: prepare (bin the particles, one thread), rows (the partners of a range
@@ -70,8 +76,10 @@ std::vector<int> cell_order(const Particles& p, Box box, double cutoff);
 class NeighborBuilder {
  public:
   // xr, yr, zr: reference positions (wrapped, internal order); they must outlive rows().
+  // sorted_by: the re-sort that put the flowing particles in their present order, if any; where
+  // its grid is this build's, its cell starts are their binning, and they are not binned again.
   void prepare(const Particles& p, const double* xr, const double* yr, const double* zr, Box box,
-               double skin, int ranges);
+               double skin, int ranges, const CellOrder* sorted_by = nullptr);
   int ranges() const { return static_cast<int>(range_.size()); }
   // The rows of range r (of ranges()): [n_flow r / ranges, n_flow (r + 1) / ranges).
   void rows(int r);
