@@ -46,14 +46,6 @@ find_package(fmt 9 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(MPI REQUIRED COMPONENTS C)  # sift sweep: Open MPI's C API
 
-# Version and commit, baked into run files (DESIGN §8 root attributes).
-execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE SIFT_GIT_COMMIT
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT SIFT_GIT_COMMIT)
-  set(SIFT_GIT_COMMIT "unknown")
-endif()
-
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(SiftLibrary)
 
