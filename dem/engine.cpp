@@ -547,8 +547,7 @@ void Engine::advance_impl(long long n) {
       const double skin = skin_, cutoff = cutoff_;
       const double tau = static_cast<double>(step - bound.step) * dt_;
       moved[t] = kick_drift(p_, xr_.data(), yr_.data(), zr_.data(), ur_.data(), vr_.data(), tau,
-                            nl_.part[t], nl_.part[t + 1], h, dt_, s > 0);
-      packed_.pack(p_, nl_.part[t], nl_.part[t + 1]);
+                            nl_.part[t], nl_.part[t + 1], h, dt_, packed_.data(), s > 0);
       barrier.arrive_and_wait();
       double worst = 0.0;
       for (double m : moved) worst = std::max(worst, m);  // +inf: a non-finite state

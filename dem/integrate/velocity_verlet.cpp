@@ -23,7 +23,7 @@ double kick_drift_arrays(int n, double h, double dt, double* __restrict x, doubl
                          const double* __restrict ii, const double* __restrict xr,
                          const double* __restrict yr, const double* __restrict zr,
                          const double* __restrict ur, const double* __restrict vr, double tau,
-                         double& check) {
+                         double* __restrict q, double& check) {
   double worst = 0.0, sum = 0.0;
 #pragma omp simd reduction(max : worst) reduction(+ : sum)
   for (int i = 0; i < n; ++i) {
@@ -40,6 +40,9 @@ double kick_drift_arrays(int n, double h, double dt, double* __restrict x, doubl
     x[i] += dt * vx[i];
     y[i] += dt * vy[i];
     z[i] += dt * vz[i];
+    q[4 * i] = x[i];
+    q[4 * i + 1] = y[i];
+    q[4 * i + 2] = z[i];
     const double dx = x[i] - (xr[i] + tau * ur[i]), dy = y[i] - (yr[i] + tau * vr[i]);
     const double dz = z[i] - zr[i];
     const double d2 = dx * dx + dy * dy + dz * dz;
@@ -54,7 +57,7 @@ double kick_drift_arrays(int n, double h, double dt, double* __restrict x, doubl
 
 double kick_drift(Particles& p, const double* xr, const double* yr, const double* zr,
                   const double* ur, const double* vr, double tau, int begin, int end, double h,
-                  double dt, bool closing_kick_first) {
+                  double dt, double* packed, bool closing_kick_first) {
   const int b = begin;
   double check = 0.0;
   const auto arrays = closing_kick_first ? kick_drift_arrays<2> : kick_drift_arrays<1>;
@@ -63,7 +66,7 @@ double kick_drift(Particles& p, const double* xr, const double* yr, const double
       p.vy.data() + b, p.vz.data() + b, p.wx.data() + b, p.wy.data() + b, p.wz.data() + b,
       p.fx.data() + b, p.fy.data() + b, p.fz.data() + b, p.tx.data() + b, p.ty.data() + b,
       p.tz.data() + b, p.inv_mass.data() + b, p.inv_inertia.data() + b, xr + b, yr + b, zr + b,
-      ur + b, vr + b, tau, check);
+      ur + b, vr + b, tau, packed + 4 * static_cast<long>(b), check);
   // NaN or inf anywhere makes the sum non-finite.
   return std::isfinite(check) ? worst : HUGE_VAL;
 }

@@ -124,7 +124,7 @@ void NeighborBuilder::rows(int r) {
   for (int i = out.first; i < out.last; ++i) {
     const double xi = xr[i], yi = yr[i], zi = zr[i], ai = p.radius[i];
     int ix, iy, iz;
-    g.coords(g.cell(xi, yi, zi), ix, iy, iz);
+    g.cell_coords(xi, yi, zi, ix, iy, iz);
     int ax[3], ay[3];
     const int mx = CellGrid::adjacent(ix, g.nx, ax), my = CellGrid::adjacent(iy, g.ny, ay);
     const int z0 = std::max(0, iz - 1), z1 = std::min(g.nz - 1, iz + 1);

@@ -2,8 +2,8 @@
 // Positions and radii packed per particle, (x, y, z, a) in one 32-byte record, for the pair
 // loop's first pass: a partner's record is one aligned vector load (one cache line) instead of
 // four loads from four arrays (force/touching_batch.hpp). A copy of Particles' x, y, z and
-// radius, refreshed where those change: after each drift (each thread its own range) and when
-// the lists are built (all particles, after the re-sort).
+// radius, refreshed where those change: by the drift itself (kick_drift, each thread its own
+// range) and when the lists are built (all particles, after the re-sort).
 #include "sift/dem/force/aligned_allocator.hpp"
 #include "sift/dem/particles.hpp"
 
@@ -29,6 +29,7 @@ class PackedPositions {
     }
   }
   const double* data() const { return records_.data(); }  // 32-byte aligned
+  double* data() { return records_.data(); }
 
  private:
   std::vector<double, AlignedAllocator<double, 32>> records_;  // every record 32-byte aligned

@@ -18,8 +18,10 @@ void kick(Particles& p, int begin, int end, double h);
 // closing_kick_first: the previous step's closing kick (with the same F, T) is applied first in
 // the same pass, bit for bit as kick() then kick_drift(): between steps inside one advance
 // nothing reads the full-step velocities, so the engine saves a pass over the particles.
+// packed: PackedPositions' records (x, y, z, a per particle), whose positions of [begin, end)
+// the same pass refreshes (the radii never change).
 double kick_drift(Particles& p, const double* xr, const double* yr, const double* zr,
                   const double* ur, const double* vr, double tau, int begin, int end, double h,
-                  double dt, bool closing_kick_first = false);
+                  double dt, double* packed, bool closing_kick_first = false);
 
 }  // namespace sift::dem

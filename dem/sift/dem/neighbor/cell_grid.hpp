@@ -30,24 +30,25 @@ struct CellGrid {
   // small y-z planes (the split and the periodic seam), not at one x-y plane as large as the
   // chute's floor, and few pairs cross between them. A cell's z-neighbours are adjacent indices.
   int index(int ix, int iy, int iz) const { return (ix * ny + iy) * nz + iz; }
-  void coords(int c, int& ix, int& iy, int& iz) const {
-    iz = c % nz;
-    iy = (c / nz) % ny;
-    ix = c / (nz * ny);
-  }
   // x, y already wrapped into the box.
   int cell(double x, double y, double z) const {
-    const int ix = std::clamp(static_cast<int>(x / cx), 0, nx - 1);
-    const int iy = std::clamp(static_cast<int>(y / cy), 0, ny - 1);
-    const int iz = std::clamp(static_cast<int>((z - z0) / cz), 0, nz - 1);
+    int ix, iy, iz;
+    cell_coords(x, y, z, ix, iy, iz);
     return index(ix, iy, iz);
+  }
+  // The coordinates of the cell holding (x, y, z), computed without integer divisions (the
+  // partner search needs them per row).
+  void cell_coords(double x, double y, double z, int& ix, int& iy, int& iz) const {
+    ix = std::clamp(static_cast<int>(x / cx), 0, nx - 1);
+    iy = std::clamp(static_cast<int>(y / cy), 0, ny - 1);
+    iz = std::clamp(static_cast<int>((z - z0) / cz), 0, nz - 1);
   }
   // The distinct cells in x (or y) adjacent to index i: with fewer than 3 cells in a periodic
   // direction, -1 and +1 are the same cell and must be visited once.
   static int adjacent(int i, int n, int out[3]) {
     int m = 0;
     for (int d = -1; d <= 1; ++d) {
-      const int k = ((i + d) % n + n) % n;
+      const int k = i + d < 0 ? i + d + n : (i + d >= n ? i + d - n : i + d);  // 0 <= i < n
       if (std::find(out, out + m, k) == out + m) out[m++] = k;
     }
     return m;
