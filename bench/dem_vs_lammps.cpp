@@ -102,9 +102,9 @@ int main(int argc, char** argv) {
       ts.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 
       const std::string log = (dir / "log.lammps").string();
+      const std::string out = (dir / "lmp.out").string();
       const int rc = coupling::lammps::run_process(
-          coupling::lammps::lmp_command(*lmp, workers, "bench.in", log), dir.string(),
-          (dir / "lmp.out").string());
+          coupling::lammps::lmp_command(*lmp, workers, "bench.in", log), dir.string(), out);
       std::ifstream in(log);
       std::string line;
       double t = -1;
@@ -113,7 +113,11 @@ int main(int argc, char** argv) {
       while (t < 0 && std::getline(in, line))
         if (std::regex_search(line, m, loop_time)) t = std::stod(m[1]);
       if (rc != 0 || t < 0) {
-        fmt::print(stderr, "dem_vs_lammps: lmp failed (status {}); see {}\n", rc, log);
+        // The launcher's refusal (mpirun as root, too few slots) says what to do; else LAMMPS's.
+        const std::string refusal = coupling::lammps::launcher_refusal(out);
+        fmt::print(stderr, "dem_vs_lammps: lmp failed (status {}) on {} worker(s): {}; see {}\n",
+                   rc, workers, refusal.empty() ? coupling::lammps::error_from_log(log) : refusal,
+                   refusal.empty() ? log : out);
         return 3;
       }
       tl.push_back(t);

@@ -13,41 +13,60 @@ namespace sift::coupling {
 
 namespace {
 
-// What a run does, counted, at the costs `sift run` measured on a 2-core AVX-512 host (Zen 5)
-// (docs/performance.md, "What sift check estimates", nine runs of 373-6773 particles): every
-// step costs step_cost per particle, every neighbour-list build build_cost per particle (one
-// thread, coarse-graining included), and a flowing chute rebuilds about builds_per_time times per
-// sqrt(d_s/g) at skin 0.2 d_s (the trigger is a particle's deviation from the mean flow reaching
-// about skin/2, so builds scale as 1/skin; at most one per step; measured 12-34, 30 is the
-// paper's soft scene). On two threads the steps gain step_gain, reached from 1 at
-// gain_from_particles to its full value at full_gain_particles (a small scene's threads spend
-// their time passing cache lines between the two cores), and a build costs build_penalty times
-// its one-thread cost: a fit to the measured runs (the soft scene's many builds made its runs
-// slower than the steps' gain alone predicts), not a phase the profile shows; this machine's
-// two-thread speed moves by +-20% over minutes.
+// What a run does, counted: every step costs step_cost per particle, every neighbour-list build
+// build_cost per particle (one thread, coarse-graining included), and a flowing chute rebuilds
+// about builds_per_time times per sqrt(d_s/g) at skin 0.2 d_s (the trigger is a particle's
+// deviation from the mean flow reaching about skin/2, so builds scale as 1/skin; at most one per
+// step; measured 12-34, 30 is the paper's soft scene). On two threads, from a host's
+// full_gain_particles up, the steps gain step_gain and a build costs build_penalty times its
+// one-thread cost: a fit to the measured runs (the soft scene's many builds made its runs slower
+// than the steps' gain alone predicts), not a phase the profile shows. Below the host's
+// gain_from_particles a scene costs on two threads what it costs on one (its threads spend
+// their time passing cache lines between the two cores; the quick case ran slower on two), and
+// between the two counts the estimate is interpolated. These are the costs of nine runs on a
+// 2-core AVX-512 host (Zen 5) with the engine of 2026-12-17 (docs/performance.md, "What sift
+// check estimates, recalibrated on nine runs"); each host class scales them (HostFactors).
 struct RunCost {
   static constexpr double step_cost = 4.7e-8;   // s per particle-step, one thread
   static constexpr double build_cost = 4.7e-7;  // s per particle-build, one thread
   static constexpr double builds_per_time = 30.0;
   static constexpr double step_gain = 1.78;
-  static constexpr double gain_from_particles = 1100, full_gain_particles = 6000;
   static constexpr double build_penalty = 1.45;
-  // A 2-core Zen 3 without AVX-512 (AVX2), with the engine of 2026-12-18, second session (the
-  // pair loop's sums in per-particle records, springs kept by index across builds): the steps'
-  // and the builds' costs above times these, on one thread and on two (docs/performance.md,
-  // "sift check on this engine; the paper cases' runs"). Two threads: fitted exactly to the soft and the stiff paper
-  // case to 4 s. One thread: the previous engine's fit (the quick case and the soft paper case
-  // to 4 s) scaled by the soft case's measured change, 224.0 s against 248.0 s (an exact fit to
-  // this engine's two runs gave a stiff 4-s run 25% below the bench's 2-to-1-thread ratio). The
-  // builds' term carries the soft flow's extra cost per step (it is a fit, as above). Two
-  // threads gain here from avx2_gain_from_particles (the quick case's 373 particles, where two
-  // threads ran at 0.82 of one thread's speed) to avx2_full_gain_particles (the demo's 1 107, whose 2-thread run the records made 1.5x
-  // faster: fewer lines cross between the cores). The AVX-512 costs above are from an engine
-  // before these changes, which were not measured there: this host's estimates are below that
-  // host's.
-  static constexpr double avx2_step[2] = {0.84, 0.75}, avx2_build[2] = {1.85, 1.00};
-  static constexpr double avx2_gain_from_particles = 373, avx2_full_gain_particles = 1107;
 };
+
+// A host class's costs with the engine of its last calibration: the steps' and the builds'
+// costs of RunCost times step[k] and build[k] (k = 0: one thread, 1: two), and the particle
+// counts between which the two-thread estimate passes from the one-thread cost to the full
+// gain. The builds' term carries the soft flow's extra cost per step (it is a fit, as above).
+struct HostFactors {
+  double step[2], build[2];
+  double gain_from_particles, full_gain_particles;
+  const char* name;      // as `sift check` names the host
+  const char* accuracy;  // what the calibration's own runs showed
+};
+
+// Zen 5, AVX-512, the engine of 2026-12-24 (docs/performance.md, "The AVX-512 host again").
+// Fitted exactly to the soft and the stiff paper case to 4 s, on each thread count; checked
+// against the soft case to 100 s on two threads (0.98), the demo (two threads 1.03, one 1.17)
+// and the quick case on one (1.18). Two threads gain nothing here up to the demo's 1 107
+// particles (they ran it at 0.88x one thread's speed, the quick case's 373 at 0.46x) and the
+// full gain at the paper scene's 6 742; where between the ramp ends was not measured.
+constexpr HostFactors zen5_avx512{
+    {0.512, 0.548}, {1.517, 0.692}, 1100, 6000, "AVX-512 (Zen 5)",
+    "the paper scene's runs within 5%, small scenes' on one thread within 20%"};
+
+// Zen 3, AVX2 only (the DEM's SIMD loops at half the width), the engine of 2026-12-18, second
+// session (docs/performance.md, "sift check on this engine; the paper cases' runs"). Two
+// threads: fitted exactly to the soft and the stiff paper case to 4 s. One thread: the previous
+// engine's fit (the quick case and the soft paper case to 4 s) scaled by the soft case's
+// measured change, 224.0 s against 248.0 s (an exact fit to that engine's two runs gave a stiff
+// 4-s run 25% below the bench's 2-to-1-thread ratio). The gain ramps from the quick case's 373
+// particles (two threads at 0.82 of one thread's speed) to the demo's 1 107.
+constexpr HostFactors zen3_avx2{
+    {0.84, 0.75}, {1.85, 1.00}, 373, 1107, "AVX2 (Zen 3; this CPU has no AVX-512)",
+    "the paper scene's runs within 15%, small scenes' within a factor 1.3"};
+
+const HostFactors& factors(EstimateHost host) { return host.avx512 ? zen5_avx512 : zen3_avx2; }
 
 // The skin the runs settle at, and what it changes. The costs above were measured at skin
 // 0.2 d_s. A list lasts k s steps, k = 1 / (builds_per_time 0.2 dt) in this count, so with
@@ -86,28 +105,22 @@ DemWork estimated_dem_work(const Case& c, EstimateHost host) {
   const double skin = settled_skin(d);
   w.builds = std::min(w.steps, RunCost::builds_per_time * (0.2 / skin) * d.t_end);
   const double n = counted_particles(d);
-  // More than two threads were never measured here: counted as two.
-  double step_gain = 1.0, build_factor = 1.0;
-  if (d.threads > 1) {
-    const double from =
-        host.avx512 ? RunCost::gain_from_particles : RunCost::avx2_gain_from_particles;
-    const double full =
-        host.avx512 ? RunCost::full_gain_particles : RunCost::avx2_full_gain_particles;
-    const double ramp = std::clamp((n - from) / (full - from), 0.0, 1.0);
-    step_gain = 1.0 + (RunCost::step_gain - 1.0) * ramp;
-    build_factor = RunCost::build_penalty;
-  }
+  const HostFactors& f = factors(host);
   const double step_cost = std::max(
       0.5 * RunCost::step_cost,
       RunCost::step_cost - RunCost::build_cost / dem::AdaptiveSkin::build_cost * (0.2 - skin));
-  double steps_s = n * w.steps * step_cost / step_gain;
-  double builds_s = n * w.builds * RunCost::build_cost * build_factor;
-  if (!host.avx512) {
-    const int k = d.threads > 1 ? 1 : 0;
-    steps_s *= RunCost::avx2_step[k];
-    builds_s *= RunCost::avx2_build[k];
+  w.steps_seconds = n * w.steps * step_cost * f.step[0];
+  w.builds_seconds = n * w.builds * RunCost::build_cost * f.build[0];
+  if (d.threads > 1) {  // more than two threads were never measured here: counted as two
+    const double steps2 = n * w.steps * step_cost / RunCost::step_gain * f.step[1];
+    const double builds2 =
+        n * w.builds * RunCost::build_cost * RunCost::build_penalty * f.build[1];
+    const double from = f.gain_from_particles, full = f.full_gain_particles;
+    const double ramp = std::clamp((n - from) / (full - from), 0.0, 1.0);
+    w.steps_seconds += ramp * (steps2 - w.steps_seconds);
+    w.builds_seconds += ramp * (builds2 - w.builds_seconds);
   }
-  w.seconds = steps_s + builds_s;
+  w.seconds = w.steps_seconds + w.builds_seconds;
   return w;
 }
 
@@ -157,14 +170,12 @@ std::string case_summary(const Case& c, EstimateHost host) {
                    "{:.4g} steps, k_n(small-small) = {:.4g}\n",
                    d.n_small, d.n_large, d.contact_time / d.time_step, d.time_step, steps, kn);
   const DemWork w = estimated_dem_work(c, host);
-  s += fmt::format("# estimated DEM wall time: {:.3g} s on {} thread(s) ({:.4g} steps, about {:.3g} "
-                   "neighbour-list builds; sift engine, at costs measured on a 2-core {} host{})\n",
-                   w.seconds, d.threads, w.steps, w.builds,
-                   host.avx512 ? "AVX-512 (Zen 5)" : "AVX2 (Zen 3; this CPU has no AVX-512)",
-                   host.avx512 ? " with the engine before 2026-12-18, not remeasured since: likely "
-                                 "pessimistic (the AVX2 host's estimates are now below these)"
-                               : ": the paper scene's runs within 15%, small scenes' within a "
-                                 "factor 1.3");
+  const HostFactors& f = factors(host);
+  s += fmt::format("# estimated DEM wall time: {:.3g} s on {} thread(s) ({:.3g} s in {:.4g} steps, "
+                   "{:.3g} s in about {:.3g} neighbour-list builds; sift engine, at costs measured "
+                   "on a 2-core {} host: {})\n",
+                   w.seconds, d.threads, w.steps_seconds, w.steps, w.builds_seconds, w.builds,
+                   f.name, f.accuracy);
   const CgWork cw = estimated_cg_work(c);
   s += fmt::format("# estimated coarse-graining wall time of the samples: {:.3g} s ({:.4g} samples "
                    "on about {:.0f} profile nodes, point terms {}; {:.3g} kernel terms in all, at "
@@ -172,7 +183,7 @@ std::string case_summary(const Case& c, EstimateHost host) {
                    cw.seconds, cw.samples, cw.nodes,
                    cw.binned ? "binned by cell" : "point by point", cw.terms);
   const double n = counted_particles(d);
-  if (d.threads > 1 && n < RunCost::gain_from_particles)
+  if (d.threads > 1 && n < f.gain_from_particles)
     s += fmt::format("# note: {:.0f} particles gain nothing from a second thread on the measured "
                      "host (the quick case ran 2x slower on two): dem.threads = 1 is faster\n", n);
   return s;

@@ -19,10 +19,12 @@ EstimateHost this_host();
 std::string case_summary(const Case& c, EstimateHost host = {});
 
 // The DEM's work and wall time on the host class: steps and neighbour-list builds counted, at
-// the costs measured there (docs/performance.md, "What sift check estimates" and "sift check's
-// estimate on a host without AVX-512").
+// the costs measured there (docs/performance.md, "What sift check estimates, recalibrated on nine
+// runs", "sift check on this engine; the paper cases' runs" (Zen 3) and "The AVX-512 host
+// again" (Zen 5)).
 struct DemWork {
   double steps = 0, builds = 0, seconds = 0;
+  double steps_seconds = 0, builds_seconds = 0;  // the two parts of seconds
 };
 DemWork estimated_dem_work(const Case& c, EstimateHost host = {});
 
