@@ -11,9 +11,11 @@
 // four of those are transposed into vectors, and the touching lanes are compacted to the batch
 // with a permutation from a table. The arithmetic is the scalar sweep's, operation for
 // operation (the same minimum image, the same fused squared distance), so both give the same
-// batch bit for bit, and the scalar one finishes the slots that do not fill a vector. An
-// AVX-512 version with gathers of the partners' five arrays was 5-10% slower than the scalar
-// sweep on AMD Zen 5; the packed records replace those gathers.
+// batch bit for bit, and the scalar one finishes the slots that do not fill a vector. On
+// AVX-512 hosts the same sweep runs eight slots per step first (the records transposed into
+// 512-bit vectors, the touching lanes compacted by the masked compress), the AVX2 one takes a
+// remaining four. (An earlier AVX-512 version with gathers of the partners' five arrays was
+// 5-10% slower than the scalar sweep on AMD Zen 5; the packed records replace those gathers.)
 #include "sift/dem/box.hpp"
 #include "sift/dem/contact/pair_table.hpp"
 
@@ -169,6 +171,90 @@ inline int append_touching_avx2(const TouchingInputs& in, int k0, int k1, const 
 }
 #endif
 
+#if defined(SIFT_TOUCHING_AVX2) && defined(__AVX512F__) && defined(__AVX512VL__)
+#define SIFT_TOUCHING_AVX512 1
+// nearest4 on eight lanes: the same shift (-side, +side or +0.0) added, so the same bits.
+inline __m512d nearest8(__m512d d, __m512d half, __m512d side) {
+  const __m512d neg_half = _mm512_sub_pd(_mm512_setzero_pd(), half);
+  const __m512d neg_side = _mm512_sub_pd(_mm512_setzero_pd(), side);
+  const __mmask8 above = _mm512_cmp_pd_mask(d, half, _CMP_GT_OQ);
+  const __mmask8 below = _mm512_cmp_pd_mask(d, neg_half, _CMP_LT_OQ);
+  const __m512d shift = _mm512_mask_mov_pd(_mm512_maskz_mov_pd(below, side), above, neg_side);
+  return _mm512_add_pd(d, shift);
+}
+
+// append_touching_avx2 eight slots at a time, for AVX-512 hosts: each slot's difference record
+// is formed as there (one 256-bit vector), eight of them transposed into four 512-bit vectors,
+// the same arithmetic per lane, and the touching lanes compacted in lane order by the masked
+// compress instead of a permutation table: the same batch bit for bit. Returns the first slot
+// not swept (fewer than eight are left; the AVX2 and scalar forms finish them).
+inline int append_touching_avx512(const TouchingInputs& in, int k0, int k1, const int* owner,
+                                  const int* pj, double* xi_x, double* xi_y, double* xi_z,
+                                  ContactBatch& b) {
+  const double* __restrict p4 = in.p4;
+  const __m512d half_l = _mm512_set1_pd(0.5 * in.length), side_l = _mm512_set1_pd(in.length);
+  const __m512d half_w = _mm512_set1_pd(0.5 * in.width), side_w = _mm512_set1_pd(in.width);
+  const __m512d one = _mm512_set1_pd(1.0);
+  const __m256i species = _mm256_set1_epi32(n_species);
+  const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  // After the in-lane unpacks t0 = (x0, x1, z0, z1, x4, x5, z4, z5) and t2 the same of slots
+  // 2, 3, 6, 7 (t1, t3: y and the radii's sum): these pick a component's eight slots in order.
+  const __m512i first = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
+  const __m512i second = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  int n = b.n, k = k0;
+  for (; k + 8 <= k1; k += 8) {
+    const __m256i oi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(owner + k));
+    const __m256i ji = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(pj + k));
+    __m256d d[8];
+    for (int lane = 0; lane < 8; ++lane) {
+      const __m256d ri = _mm256_load_pd(p4 + 4 * static_cast<long>(owner[k + lane]));
+      const __m256d rj = _mm256_load_pd(p4 + 4 * static_cast<long>(pj[k + lane]));
+      d[lane] = _mm256_blend_pd(_mm256_sub_pd(ri, rj), _mm256_add_pd(ri, rj), 0b1000);
+    }
+    // r[q] = (d[q], d[q + 4]); then the in-lane unpacks. (The masked forms with every lane set
+    // are the same instructions; GCC 12's unmasked ones warn of their undefined pass-through.)
+    __m512d r[4];
+    for (int q = 0; q < 4; ++q)
+      r[q] = _mm512_mask_broadcast_f64x4(_mm512_castpd256_pd512(d[q]), 0xF0, d[q + 4]);
+    const __m512d t0 = _mm512_mask_unpacklo_pd(r[0], 0xFF, r[0], r[1]);
+    const __m512d t1 = _mm512_mask_unpackhi_pd(r[0], 0xFF, r[0], r[1]);
+    const __m512d t2 = _mm512_mask_unpacklo_pd(r[2], 0xFF, r[2], r[3]);
+    const __m512d t3 = _mm512_mask_unpackhi_pd(r[2], 0xFF, r[2], r[3]);
+    const __m512d dx = nearest8(_mm512_permutex2var_pd(t0, first, t2), half_l, side_l);
+    const __m512d dy = nearest8(_mm512_permutex2var_pd(t1, first, t3), half_w, side_w);
+    const __m512d dz = _mm512_permutex2var_pd(t0, second, t2);
+    const __m512d sum = _mm512_permutex2var_pd(t1, second, t3);
+    const __m512d r2 = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy)));
+    const __mmask8 touch = _mm512_cmp_pd_mask(r2, _mm512_mul_pd(sum, sum), _CMP_LT_OQ);
+    const __m512d keep = _mm512_maskz_mov_pd(touch, one);
+    const __m512d sx = _mm512_mul_pd(_mm512_loadu_pd(xi_x + k), keep);
+    const __m512d sy = _mm512_mul_pd(_mm512_loadu_pd(xi_y + k), keep);
+    const __m512d sz = _mm512_mul_pd(_mm512_loadu_pd(xi_z + k), keep);
+    _mm512_storeu_pd(xi_x + k, sx);
+    _mm512_storeu_pd(xi_y + k, sy);
+    _mm512_storeu_pd(xi_z + k, sz);
+    // The touching lanes to the front, stored at n (the rest is overwritten later or unused).
+    auto put = [&](double* out, __m512d v) {
+      _mm512_storeu_pd(out + n, _mm512_maskz_compress_pd(touch, v));
+    };
+    put(b.dx, dx), put(b.dy, dy), put(b.dz, dz), put(b.sx, sx), put(b.sy, sy), put(b.sz, sz);
+    auto put_int = [&](int* out, __m256i v) {
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + n),
+                          _mm256_maskz_compress_epi32(touch, v));
+    };
+    const __m256i type = _mm256_add_epi32(
+        _mm256_mullo_epi32(_mm256_i32gather_epi32(in.s, oi, 4), species),
+        _mm256_i32gather_epi32(in.s, ji, 4));
+    put_int(b.i, oi), put_int(b.j, ji);
+    put_int(b.k, _mm256_add_epi32(_mm256_set1_epi32(k), lanes));
+    put_int(b.type, type);
+    n += __builtin_popcount(static_cast<unsigned>(touch));
+  }
+  b.n = n;
+  return k;
+}
+#endif
+
 }  // namespace detail
 
 // Append the touching partners among slots [k0, k1) (whole rows; slot k belongs to row
@@ -179,8 +265,11 @@ inline void append_touching(const TouchingInputs& in, int k0, int k1, const int*
                             const int* pj, double* xi_x, double* xi_y, double* xi_z,
                             unsigned char* on, ContactBatch& b) {
   int k = k0;
+#ifdef SIFT_TOUCHING_AVX512
+  if (!on) k = detail::append_touching_avx512(in, k, k1, owner, pj, xi_x, xi_y, xi_z, b);
+#endif
 #ifdef SIFT_TOUCHING_AVX2
-  if (!on) k = detail::append_touching_avx2(in, k0, k1, owner, pj, xi_x, xi_y, xi_z, b);
+  if (!on) k = detail::append_touching_avx2(in, k, k1, owner, pj, xi_x, xi_y, xi_z, b);
 #endif
   for (; k < k1; ++k) detail::append_touching_slot(in, k, owner[k], pj[k], xi_x, xi_y, xi_z, on, b);
 }
