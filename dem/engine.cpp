@@ -197,6 +197,7 @@ void Engine::rebuild() {
   reference_and_bin(1, step_);
   reference_velocities(0, nf);
   builder_.rows(0);
+  pending_springs_.finish(static_cast<int>(p_.size()));
   assemble_lists();
   restore_springs(0, nf);
 }
@@ -296,7 +297,6 @@ void Engine::set_reference_velocities() {
 }
 
 void Engine::assemble_lists() {
-  pending_springs_.finish(static_cast<int>(p_.size()));
   try {
     finish_lists();
   } catch (const SimulationError&) {
@@ -352,8 +352,8 @@ double Engine::force_phase(int t, double spring_dt) {
   return w;
 }
 
-// After the barrier that ends the force loops: the ghosts onto the own range, in ghost order,
-// then the own range's sums into Particles' arrays.
+// After the barrier that ends the force loops: the ghosts onto the own kick range, in ghost
+// order, then that range's sums into Particles' arrays.
 void Engine::ghost_phase(int t) {
   const int n = static_cast<int>(p_.size());
   for (int q = nl_.ghost_apply_part[t]; q < nl_.ghost_apply_part[t + 1]; ++q) {
@@ -370,7 +370,7 @@ void Engine::ghost_phase(int t) {
   double* __restrict tz = p_.tz.data();
   const double* __restrict r = acc_.data();
   constexpr int s = ForceAccumulator::stride;
-  for (int i = nl_.part[t]; i < nl_.part[t + 1]; ++i) {
+  for (int i = nl_.kick_part[t]; i < nl_.kick_part[t + 1]; ++i) {
     fx[i] = r[s * i], fy[i] = r[s * i + 1], fz[i] = r[s * i + 2];
     tx[i] = r[s * i + 4], ty[i] = r[s * i + 5], tz[i] = r[s * i + 6];
   }
@@ -515,12 +515,12 @@ void Engine::advance(long long n) {
 }
 
 // One parallel region for all n steps (a region per phase would cost a fork and join each).
-// Per step, two barriers: kick + drift of the own range; barrier; rebuild once the list may miss
-// a pair (FlowReference::holds; the partner search shared); forces of the own rows; barrier; overlap check,
-// ghosts onto the own range and the closing kick (but for the last step done in the next step's
-// kick + drift pass, bit for bit the same). The next step's kick + drift touches only the own
-// range, so it needs no barrier before it. Every thread takes the same branches from the
-// same shared values, so the barriers always match.
+// Per step, two barriers: kick + drift of the own kick range; barrier; rebuild once the list may
+// miss a pair (FlowReference::holds; the partner search shared); forces of the own rows;
+// barrier; overlap check, ghosts onto the own kick range and the closing kick (but for the last
+// step done in the next step's kick + drift pass, bit for bit the same). The next step's kick +
+// drift touches only the own kick range, so it needs no barrier before it. Every thread takes
+// the same branches from the same shared values, so the barriers always match.
 template <bool Record>
 void Engine::advance_impl(long long n) {
   if (n <= 0) return;
@@ -529,6 +529,7 @@ void Engine::advance_impl(long long n) {
   std::vector<double> moved(threads_, 0.0), overlap(threads_, 0.0);
   std::exception_ptr error;
   std::vector<std::exception_ptr> save_error(threads_);  // each thread's own, read by thread 0
+  std::exception_ptr sort_error;                          // the springs' sort, read by thread 0
   Barrier barrier(threads_);
 #pragma omp parallel num_threads(threads_) if (threads_ > 1)
   {
@@ -547,7 +548,8 @@ void Engine::advance_impl(long long n) {
       const double skin = skin_, cutoff = cutoff_;
       const double tau = static_cast<double>(step - bound.step) * dt_;
       moved[t] = kick_drift(p_, xr_.data(), yr_.data(), zr_.data(), ur_.data(), vr_.data(), tau,
-                            nl_.part[t], nl_.part[t + 1], h, dt_, packed_.data(), s > 0);
+                            nl_.kick_part[t], nl_.kick_part[t + 1], h, dt_, packed_.data(),
+                            s > 0);
       barrier.arrive_and_wait();
       double worst = 0.0;
       for (double m : moved) worst = std::max(worst, m);  // +inf: a non-finite state
@@ -555,7 +557,7 @@ void Engine::advance_impl(long long n) {
         // The rebuild, in six phases between barriers: thread 0 wraps and finds the new
         // order; every thread permutes its share of the arrays and saves the springs of its
         // own rows of the old list (by the particles' new indices); thread 0 measures the
-        // reference flow and bins; every thread sets its share of the reference velocities
+        // reference flow and bins while the last thread sorts the saved springs; every thread sets its share of the reference velocities
         // and finds the partners of its share of the new rows; thread 0 assembles the lists;
         // every thread restores the springs of its own new rows (which only it reads in the
         // force loop, so no barrier follows). One thread works alone only where the work is
@@ -584,10 +586,20 @@ void Engine::advance_impl(long long n) {
           }
         }
         barrier.arrive_and_wait();
+        // The saved springs are sorted by the last thread meanwhile (thread 0 where alone).
+        const int sorter = threads_ - 1;
+        if (t == sorter && sorter > 0 && !error) {
+          try {
+            pending_springs_.finish(static_cast<int>(p_.size()));
+          } catch (...) {
+            sort_error = std::current_exception();  // std::bad_alloc
+          }
+        }
         alone([&] {
           for (const auto& e : save_error)
             if (e) std::rethrow_exception(e);
           reference_and_bin(threads_, step);
+          if (sorter == 0) pending_springs_.finish(static_cast<int>(p_.size()));
         });
         if (!error) {
           const int nf = p_.n_flow;
@@ -596,7 +608,10 @@ void Engine::advance_impl(long long n) {
           builder_.rows(t);
         }
         barrier.arrive_and_wait();
-        alone([&] { assemble_lists(); });
+        alone([&] {
+          if (sort_error) std::rethrow_exception(sort_error);
+          assemble_lists();
+        });
         if (error) break;
         restore_springs(nl_.part[t], nl_.part[t + 1]);
       }
@@ -624,7 +639,7 @@ void Engine::advance_impl(long long n) {
       }
       ghost_phase(t);
       // The closing kick; inside the region it is the next step's opening pass (kick_drift).
-      if (s + 1 == n) kick(p_, nl_.part[t], nl_.part[t + 1], h);
+      if (s + 1 == n) kick(p_, nl_.kick_part[t], nl_.kick_part[t + 1], h);
     }
     if (t == 0) watch_ = watch;
   }

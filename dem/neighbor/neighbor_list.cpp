@@ -202,19 +202,28 @@ void NeighborBuilder::finish(bool floor_wall, int threads, NeighborList& out) {
   for (auto* xi : {&out.xi_x, &out.xi_y, &out.xi_z}) xi->resize(ns);
   for (auto* xi : {&out.bxi_x, &out.bxi_y, &out.bxi_z}) xi->resize(nb);
 
-  // Row ranges with about equal work (a slot costs about as much as integrating a particle).
-  threads = std::max(1, threads);
-  out.part.assign(threads + 1, nf);
-  out.part[0] = 0;
-  {
-    const double total = static_cast<double>(ns + nb) + nf;
+  // Equal shares of a per-row weight: bounds[t] is the first row of share t.
+  auto split = [&](std::vector<int>& bounds, auto&& weight) {
+    bounds.assign(threads + 1, nf);
+    bounds[0] = 0;
+    double total = 0.0;
+    for (int i = 0; i < nf; ++i) total += weight(i);
+    double done = 0.0;
     int t = 1;
     for (int i = 0; i < nf && t < threads; ++i) {
-      const double done = out.row[i + 1] + out.base_row[i + 1] + (i + 1.0);
-      if (done >= total * t / threads) out.part[t++] = i + 1;
+      done += weight(i);
+      if (done >= total * t / threads) bounds[t++] = i + 1;
     }
-    for (; t < threads; ++t) out.part[t] = nf;
-  }
+  };
+  auto wall_candidate = [&](int i) { return floor_wall && zr[i] < p.radius[i] + skin; };
+  threads = std::max(1, threads);
+  // The force loop's work: its slots, with a little for each row and each wall candidate.
+  // Weights measured on the soft paper state (perf, Zen 5): a row's own cost about a quarter of
+  // a slot's.
+  split(out.part, [&](int i) {
+    return (out.row[i + 1] - out.row[i]) + (out.base_row[i + 1] - out.base_row[i]) + 0.25 +
+           (wall_candidate(i) ? 1.0 : 0.0);
+  });
 
   // Reactions that leave a thread's range go to ghosts, numbered in slot order.
   out.write.resize(ns);
@@ -234,24 +243,33 @@ void NeighborBuilder::finish(bool floor_wall, int threads, NeighborList& out) {
       }
     out.ghost_part[t + 1] = out.n_ghost();
   }
+  // The per-particle passes: a particle's kick, drift and force copy, and as much again for
+  // each ghost sum, whose record comes from the other core's cache (at a quarter of that the
+  // thread with the ghosts still came late to the barrier by 4 us a step, soft paper state).
+  {
+    std::vector<int> ghosts_at(nf, 0);
+    for (int target : out.ghost_target) ++ghosts_at[target];
+    split(out.kick_part, [&](int i) { return 1.0 + 1.0 * ghosts_at[i]; });
+  }
   out.ghost_apply_part.assign(threads + 1, 0);
-  auto owner = [&](int i) {
-    return static_cast<int>(std::upper_bound(out.part.begin(), out.part.end(), i) - out.part.begin()) - 1;
+  auto kick_owner = [&](int i) {
+    return static_cast<int>(std::upper_bound(out.kick_part.begin(), out.kick_part.end(), i) -
+                            out.kick_part.begin()) - 1;
   };
-  for (int target : out.ghost_target) ++out.ghost_apply_part[owner(target) + 1];
+  for (int target : out.ghost_target) ++out.ghost_apply_part[kick_owner(target) + 1];
   for (int t = 0; t < threads; ++t) out.ghost_apply_part[t + 1] += out.ghost_apply_part[t];
   out.ghost_apply.resize(out.ghost_target.size());
   {
     std::vector<int> fill(out.ghost_apply_part.begin(), out.ghost_apply_part.end() - 1);
     for (int gidx = 0; gidx < out.n_ghost(); ++gidx)
-      out.ghost_apply[fill[owner(out.ghost_target[gidx])]++] = gidx;
+      out.ghost_apply[fill[kick_owner(out.ghost_target[gidx])]++] = gidx;
   }
 
   out.wall.clear();
   out.wall_part.assign(threads + 1, 0);
   if (floor_wall) {
     for (int i = 0; i < nf; ++i)
-      if (zr[i] < p.radius[i] + skin) out.wall.push_back(i);
+      if (wall_candidate(i)) out.wall.push_back(i);
     // wall is sorted by row, so each thread's candidates form one block.
     for (int t = 0; t < threads; ++t)
       out.wall_part[t + 1] = static_cast<int>(

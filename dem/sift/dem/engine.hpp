@@ -147,9 +147,10 @@ class Engine {
  private:
   // A rebuild in phases, so that the threads of a parallel region share all but three short
   // scans: sort_for_rebuild (one thread), permute_share and save_springs (each thread its share
-  // of the arrays and its own rows of the old list), reference_and_bin (one thread),
-  // reference_velocities and the builder's rows (each thread a range of the new rows),
-  // assemble_lists (one thread), restore_springs (each thread its own rows of the new list).
+  // of the arrays and its own rows of the old list), reference_and_bin (one thread, while
+  // another sorts the saved springs: SpringStore::finish), reference_velocities and the
+  // builder's rows (each thread a range of the new rows), assemble_lists (one thread),
+  // restore_springs (each thread its own rows of the new list).
   // rebuild() runs them all on one thread.
   void rebuild();
   // The touching pairs' springs of rows [begin, end) of the old list, kept into shard `shard`
@@ -168,7 +169,7 @@ class Engine {
   void reference_velocities(int begin, int end);  // ur_, vr_ of flowing particles [begin, end)
   void set_reference_velocities();  // ur_, vr_ from flow_ at the reference heights
   void set_skin(double skin);       // skin_ and cutoff_
-  // The springs collected, the builder's ranges joined, thread partition, ghosts.
+  // The builder's ranges joined, thread partitions, ghosts (after the springs' sort).
   void assemble_lists();
   void restore_springs(int begin, int end);  // rows [begin, end) of the new list
   void finish_lists();

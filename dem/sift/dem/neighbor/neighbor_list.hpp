@@ -7,13 +7,20 @@
 //  - base:  the fixed base partners of i, with their springs (base-base pairs never exist).
 // Springs live in flat arrays parallel to the partner index, so the pair loop streams them.
 //
-// Threads own contiguous row ranges [part[t], part[t+1]) balanced by slot counts. The force on
-// the partner j of a pair goes to j itself when j is in the same range (the row owner is the
-// only writer there), otherwise to a ghost entry of the owning thread's private block; after the
-// loop every thread adds the ghosts aimed at its own range in ghost order. Sums therefore happen
-// in a fixed order for a given thread count: results are bitwise deterministic, with no atomics.
+// Threads own contiguous row ranges [part[t], part[t+1]) in the force loop, balanced by the
+// loop's work (slots). The force on the partner j of a pair goes to j itself when j is in the
+// same range (the row owner is the only writer there), otherwise to a ghost entry of the owning
+// thread's private block. After the loop come the per-particle passes (the ghosts' sums, the
+// kick and the drift) over other ranges, [kick_part[t], kick_part[t+1]), balanced by particles
+// and ghost sums: each phase between two barriers has its own balance, since a split that
+// balances the sum of both phases leaves a thread waiting in one of them (on the soft paper
+// state, 2 threads: the wait at the barrier after the per-particle passes fell from 4.4-5.4 to
+// 1.3-2.3 us a step, +1.5% in all). Each
+// thread adds the ghosts aimed at its kick range in ghost order. Sums therefore happen in a fixed order for a given thread
+// count: results are bitwise deterministic, with no atomics.
 #include "sift/dem/box.hpp"
 #include "sift/dem/neighbor/cell_grid.hpp"
+#include "sift/dem/parallel/thread_private.hpp"
 
 #include <cstdint>
 #include <vector>
@@ -42,10 +49,11 @@ struct NeighborList {
   std::vector<int> wall;
   std::vector<int> wall_part;   // threads + 1 offsets into wall
   // Threads and ghosts.
-  std::vector<int> part;        // threads + 1 row boundaries
+  std::vector<int> part;        // threads + 1 row boundaries of the force loop
+  std::vector<int> kick_part;   // threads + 1 particle boundaries of the per-particle passes
   std::vector<int> ghost_target;       // per ghost entry: the particle it belongs to
   std::vector<int> ghost_part;         // threads + 1: each thread's own block of ghost entries
-  std::vector<int> ghost_apply;        // ghost entries grouped by the target's owning thread
+  std::vector<int> ghost_apply;        // ghost entries grouped by the target's kick range
   std::vector<int> ghost_apply_part;   // threads + 1 offsets into ghost_apply
 
   int n_ghost() const { return static_cast<int>(ghost_target.size()); }
@@ -89,7 +97,7 @@ class NeighborBuilder {
   void finish(bool floor_wall, int threads, NeighborList& out);
 
  private:
-  struct Range {
+  struct alignas(thread_private_alignment) Range {  // one thread's, apart from the others'
     std::vector<int> row_len, base_len, j, base_j;
     std::vector<std::int64_t> hit;  // scratch of the distance tests
     int first = 0, last = 0;

@@ -6,6 +6,8 @@
 // xi_ji = -xi_ij exactly, so flipping the orientation is exact.
 #include <vector>
 
+#include "sift/dem/parallel/thread_private.hpp"
+
 namespace sift::dem {
 
 // Records are collected in shards, one per thread, so that threads can add at once; a pair is
@@ -19,14 +21,14 @@ class SpringStore {
     for (int k = 0; k < shards; ++k) clear(k);
   }
   // Empties one shard (its thread may do so while others add to theirs).
-  void clear(int shard) { shards_[shard].clear(); }
+  void clear(int shard) { shards_[shard].records.clear(); }
 
   // Collect (key_i, key_j, xi oriented for i) records; one thread per shard at a time.
   void add(int shard, int id_i, int id_j, double x, double y, double z) {
     if (id_i < id_j) {
-      shards_[shard].push_back({id_i, id_j, x, y, z});
+      shards_[shard].records.push_back({id_i, id_j, x, y, z});
     } else {
-      shards_[shard].push_back({id_j, id_i, -x, -y, -z});
+      shards_[shard].records.push_back({id_j, id_i, -x, -y, -z});
     }
   }
 
@@ -34,14 +36,14 @@ class SpringStore {
     start_.assign(n_ids + 1, 0);
     std::size_t n = 0;
     for (const auto& s : shards_) {
-      n += s.size();
-      for (const auto& r : s) ++start_[r.lo + 1];
+      n += s.records.size();
+      for (const auto& r : s.records) ++start_[r.lo + 1];
     }
     for (int k = 0; k < n_ids; ++k) start_[k + 1] += start_[k];
     sorted_.resize(n);
     fill_.assign(start_.begin(), start_.end() - 1);
     for (const auto& s : shards_)
-      for (const auto& r : s) sorted_[fill_[r.lo]++] = r;
+      for (const auto& r : s.records) sorted_[fill_[r.lo]++] = r;
   }
 
   // The spring of the oriented pair (key_i, key_j), or false if it has none.
@@ -65,7 +67,10 @@ class SpringStore {
     int lo, hi;
     double x, y, z;
   };
-  std::vector<std::vector<Record>> shards_;
+  struct alignas(thread_private_alignment) Shard {  // one thread's, apart from the others'
+    std::vector<Record> records;
+  };
+  std::vector<Shard> shards_;
   std::vector<Record> sorted_;
   std::vector<int> start_, fill_;
 };
