@@ -172,13 +172,22 @@ void Engine::set_record_contacts(bool on) {
 }
 
 void Engine::finish_lists() {
+  finish_partition();
+  finish_owners();
+}
+
+void Engine::finish_partition() {
   builder_.finish(floor_wall_, threads_, nl_);
-  packed_.resize(p_.size());
-  packed_.pack(p_, 0, static_cast<int>(p_.size()));
   const std::size_t ext = p_.size() + nl_.n_ghost();
   acc_.resize(ext);
   recorded_ = false;
   set_record_contacts(record_);
+}
+
+void Engine::finish_owners() {
+  builder_.finish_owners(nl_);
+  packed_.resize(p_.size());
+  packed_.pack(p_, 0, static_cast<int>(p_.size()));
 }
 
 void Engine::build_lists_and_extend() {
@@ -198,7 +207,7 @@ void Engine::rebuild() {
   reference_velocities(0, nf);
   builder_.rows(0);
   pending_springs_.finish(static_cast<int>(p_.size()));
-  assemble_lists();
+  assemble_lists(true);
   restore_springs(0, nf);
 }
 
@@ -296,9 +305,9 @@ void Engine::set_reference_velocities() {
   reference_velocities(0, nf);
 }
 
-void Engine::assemble_lists() {
+void Engine::assemble_lists(bool with_owners) {
   try {
-    finish_lists();
+    if (with_owners) finish_lists(); else finish_partition();
   } catch (const SimulationError&) {
     throw;
   } catch (const std::runtime_error& e) {
@@ -529,7 +538,8 @@ void Engine::advance_impl(long long n) {
   std::vector<double> moved(threads_, 0.0), overlap(threads_, 0.0);
   std::exception_ptr error;
   std::vector<std::exception_ptr> save_error(threads_);  // each thread's own, read by thread 0
-  std::exception_ptr sort_error;                          // the springs' sort, read by thread 0
+  // The last thread's shares of the serial phases; read after the barrier that ends them.
+  std::exception_ptr sort_error, owners_error;
   Barrier barrier(threads_);
 #pragma omp parallel num_threads(threads_) if (threads_ > 1)
   {
@@ -557,10 +567,11 @@ void Engine::advance_impl(long long n) {
         // The rebuild, in six phases between barriers: thread 0 wraps and finds the new
         // order; every thread permutes its share of the arrays and saves the springs of its
         // own rows of the old list (by the particles' new indices); thread 0 measures the
-        // reference flow and bins while the last thread sorts the saved springs; every thread sets its share of the reference velocities
-        // and finds the partners of its share of the new rows; thread 0 assembles the lists;
-        // every thread restores the springs of its own new rows (which only it reads in the
-        // force loop, so no barrier follows). One thread works alone only where the work is
+        // reference flow and bins while the last thread sorts the saved springs; every thread
+        // sets its share of the reference velocities and finds the partners of its share of
+        // the new rows; thread 0 assembles the lists while the last thread fills the slots'
+        // owners and packs the positions; every thread restores the springs of its own new
+        // rows (which only it reads in the force loop, so no barrier follows). One thread works alone only where the work is
         // a scan that cannot be split without changing its order.
         auto alone = [&](auto&& work) {
           if (t == 0 && !error) {
@@ -586,20 +597,27 @@ void Engine::advance_impl(long long n) {
           }
         }
         barrier.arrive_and_wait();
-        // The saved springs are sorted by the last thread meanwhile (thread 0 where alone).
-        const int sorter = threads_ - 1;
-        if (t == sorter && sorter > 0 && !error) {
-          try {
-            pending_springs_.finish(static_cast<int>(p_.size()));
-          } catch (...) {
-            sort_error = std::current_exception();  // std::bad_alloc
+        // Where thread 0 works alone, the last thread takes what does not depend on it (with
+        // one thread, thread 0 does both): here the saved springs' sort. It does not read
+        // `error`, which thread 0 may be writing meanwhile: its work is safe after a failed
+        // phase too (it reads only what exists either way), and the region ends after it.
+        const int helper = threads_ - 1;
+        auto help = [&](std::exception_ptr& failure, auto&& work) {
+          if (t == helper && helper > 0) {
+            try {
+              work();
+            } catch (...) {
+              failure = std::current_exception();  // std::bad_alloc
+            }
           }
-        }
+        };
+        auto sort_springs = [&] { pending_springs_.finish(static_cast<int>(p_.size())); };
+        help(sort_error, sort_springs);
         alone([&] {
           for (const auto& e : save_error)
             if (e) std::rethrow_exception(e);
           reference_and_bin(threads_, step);
-          if (sorter == 0) pending_springs_.finish(static_cast<int>(p_.size()));
+          if (helper == 0) sort_springs();
         });
         if (!error) {
           const int nf = p_.n_flow;
@@ -608,11 +626,13 @@ void Engine::advance_impl(long long n) {
           builder_.rows(t);
         }
         barrier.arrive_and_wait();
+        // The slots' owners and the packed positions, while thread 0 joins the lists.
+        help(owners_error, [&] { finish_owners(); });
         alone([&] {
           if (sort_error) std::rethrow_exception(sort_error);
-          assemble_lists();
+          assemble_lists(helper == 0);
         });
-        if (error) break;
+        if (error || owners_error) break;
         restore_springs(nl_.part[t], nl_.part[t + 1]);
       }
       overlap[t] = force_phase<Record>(t, dt_);
@@ -645,6 +665,7 @@ void Engine::advance_impl(long long n) {
   }
   recorded_ = Record;
   if (error) std::rethrow_exception(error);
+  if (owners_error) std::rethrow_exception(owners_error);
 }
 
 // Called before a rebuild: a non-finite state or a flowing particle below the floor is fatal.

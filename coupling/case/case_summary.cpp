@@ -45,17 +45,17 @@ struct HostFactors {
   const char* accuracy;  // what the calibration's own runs showed
 };
 
-// Zen 5, AVX-512, the engine of 3c07f29 (docs/performance.md, "The AVX-512 host again").
-// Fitted exactly to the soft and the stiff paper case to 4 s, on each thread count; checked
-// against the soft case to 100 s on two threads (0.98), the demo (two threads 1.03, one 1.17)
-// and the quick case on one (1.18). With the first pass in AVX-512 (4f86f0c) the soft case to
-// 100 s took 1/1.13 of this estimate, in another hour of the host. Two threads gain nothing
-// here up to the demo's 1 107 particles (they ran it at 0.88x one thread's speed, the quick
-// case's 373 at 0.46x) and the full gain at the paper scene's 6 742; where between the ramp
-// ends was not measured.
+// Zen 5, AVX-512, the engine of 2026-12-25 (docs/performance.md, "False sharing, and a
+// balance per phase on two threads"). Fitted exactly to the soft and the stiff paper case to 4 s, on
+// each thread count; checked against the soft case to 100 s on two threads and the demo and
+// the quick case on one and two (performance.md's table; the soft case to 100 s 1.03). Two
+// threads gain nothing here up to the demo's 1 107 particles (they ran it at 0.98x one
+// thread's speed, the quick case's 373 at 0.54x) and the full gain at the paper scene's
+// 6 742; where between the ramp ends was not measured. The host's two-thread speed changes
+// by up to 20% from one hour to the next (performance.md): the fit is of one hour.
 constexpr HostFactors zen5_avx512{
-    {0.512, 0.548}, {1.517, 0.692}, 1100, 6000, "AVX-512 (Zen 5)",
-    "the paper scene's runs within 15%, small scenes' on one thread within 20%"};
+    {0.480, 0.474}, {1.331, 0.660}, 1100, 6000, "AVX-512 (Zen 5)",
+    "the paper scene's runs within 10%, small scenes' on one thread within 15%"};
 
 // Zen 3, AVX2 only (the DEM's SIMD loops at half the width), the engine of 2026-12-18, second
 // session (docs/performance.md, "sift check on this engine; the paper cases' runs"). Two

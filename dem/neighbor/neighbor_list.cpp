@@ -189,18 +189,7 @@ void NeighborBuilder::finish(bool floor_wall, int threads, NeighborList& out) {
     out.j.insert(out.j.end(), r.j.begin(), r.j.end());
     out.base_j.insert(out.base_j.end(), r.base_j.begin(), r.base_j.end());
   }
-  const std::size_t ns = out.j.size(), nb = out.base_j.size();
-  out.owner.resize(ns);
-  out.base_owner.resize(nb);
-  for (int i = 0; i < nf; ++i) {
-    std::fill(out.owner.begin() + out.row[i], out.owner.begin() + out.row[i + 1], i);
-    std::fill(out.base_owner.begin() + out.base_row[i],
-              out.base_owner.begin() + out.base_row[i + 1], i);
-  }
-  // The springs are the caller's to set, every slot (the engine restores them, zero where a
-  // pair has none, each thread its own rows): no serial pass clears them here.
-  for (auto* xi : {&out.xi_x, &out.xi_y, &out.xi_z}) xi->resize(ns);
-  for (auto* xi : {&out.bxi_x, &out.bxi_y, &out.bxi_z}) xi->resize(nb);
+  const std::size_t ns = out.j.size();
 
   // Equal shares of a per-row weight: bounds[t] is the first row of share t.
   auto split = [&](std::vector<int>& bounds, auto&& weight) {
@@ -225,22 +214,25 @@ void NeighborBuilder::finish(bool floor_wall, int threads, NeighborList& out) {
            (wall_candidate(i) ? 1.0 : 0.0);
   });
 
-  // Reactions that leave a thread's range go to ghosts, numbered in slot order.
+  // Reactions that leave a thread's range go to ghosts, numbered in slot order. The partners
+  // ascend along a row, so those beyond the range are the row's tail (the last range has
+  // none): a copy and a short scan per row, where a test per slot took a third of this
+  // function's time.
   out.write.resize(ns);
   out.ghost_target.clear();
   out.ghost_part.assign(threads + 1, 0);
   for (int t = 0; t < threads; ++t) {
-    const int end = out.part[t + 1];
-    for (int i = out.part[t]; i < end; ++i)
-      for (int k = out.row[i]; k < out.row[i + 1]; ++k) {
-        const int jj = out.j[k];
-        if (jj < end) {
-          out.write[k] = jj;
-        } else {
-          out.write[k] = n + static_cast<int>(out.ghost_target.size());
-          out.ghost_target.push_back(jj);
-        }
+    const int begin = out.part[t], end = out.part[t + 1];
+    std::copy(out.j.begin() + out.row[begin], out.j.begin() + out.row[end],
+              out.write.begin() + out.row[begin]);
+    for (int i = begin; i < end && end < nf; ++i) {
+      int k = out.row[i + 1];
+      while (k > out.row[i] && out.j[k - 1] >= end) --k;
+      for (; k < out.row[i + 1]; ++k) {
+        out.write[k] = n + out.n_ghost();
+        out.ghost_target.push_back(out.j[k]);
       }
+    }
     out.ghost_part[t + 1] = out.n_ghost();
   }
   // The per-particle passes: a particle's kick, drift and force copy, and as much again for
@@ -275,6 +267,25 @@ void NeighborBuilder::finish(bool floor_wall, int threads, NeighborList& out) {
       out.wall_part[t + 1] = static_cast<int>(
           std::lower_bound(out.wall.begin(), out.wall.end(), out.part[t + 1]) - out.wall.begin());
   }
+}
+
+void NeighborBuilder::finish_owners(NeighborList& out) const {
+  std::size_t ns = 0, nb = 0;
+  for (const Range& r : range_) ns += r.j.size(), nb += r.base_j.size();
+  out.owner.resize(ns);
+  out.base_owner.resize(nb);
+  int* __restrict owner = out.owner.data();
+  int* __restrict base_owner = out.base_owner.data();
+  for (const Range& r : range_)
+    for (int k = 0; k < r.last - r.first; ++k) {
+      const int i = r.first + k;
+      for (int m = 0; m < r.row_len[k]; ++m) *owner++ = i;
+      for (int m = 0; m < r.base_len[k]; ++m) *base_owner++ = i;
+    }
+  // The springs are the caller's to set, every slot (the engine restores them, zero where a
+  // pair has none, each thread its own rows): no serial pass clears them here.
+  for (auto* xi : {&out.xi_x, &out.xi_y, &out.xi_z}) xi->resize(ns);
+  for (auto* xi : {&out.bxi_x, &out.bxi_y, &out.bxi_z}) xi->resize(nb);
 }
 
 }  // namespace sift::dem

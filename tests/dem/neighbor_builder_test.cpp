@@ -3,12 +3,15 @@
 // boxes of 1, 2 and many cells across, particles sorted by cell (the contiguous, vectorised
 // search) or not (the per-member search), bases of none to many particles (runs near the end
 // of the arrays, where the search cannot pad its loads), and the lists do not depend on how
-// the rows were shared between ranges.
+// the rows were shared between ranges. Then the threads' share of the lists against their
+// definitions: every reaction goes to its partner or to a ghost of the row's thread, and every
+// ghost is summed once, by the thread whose kick range holds its partner.
 #include "sift/dem/neighbor/neighbor_list.hpp"
 #include "sift/dem/particles.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <random>
@@ -71,6 +74,7 @@ NeighborList build(const Particles& p, Box box, int ranges, const CellOrder* sor
   for (int r = 0; r < b.ranges(); ++r) b.rows(r);
   NeighborList out;
   b.finish(false, 2, out);
+  b.finish_owners(out);
   return out;
 }
 
@@ -153,4 +157,85 @@ TEST_CASE("neighbour lists from the re-sort's binning are those of the builder's
       CHECK(given.base_row == own.base_row);
       CHECK(given.base_j == own.base_j);
     }
+}
+
+TEST_CASE("thread partitions: each reaction reaches its partner once, through a ghost where the "
+          "partner is another thread's", "[dem][neighbor]") {
+  Particles p = scatter(300, 90, 12.0, 5.5, 4.0, 5u);
+  const Box box{12.0, 5.5};
+  sort_by_cell(p, box);
+  const int nf = p.n_flow, n = static_cast<int>(p.size());
+  for (int threads : {1, 2, 3}) {
+    INFO(threads << " threads");
+    NeighborBuilder b;
+    b.prepare(p, p.x.data(), p.y.data(), p.z.data(), box, skin, threads);
+    for (int r = 0; r < b.ranges(); ++r) b.rows(r);
+    NeighborList l;
+    b.finish(true, threads, l);
+    b.finish_owners(l);
+    for (const auto* bounds : {&l.part, &l.kick_part}) {
+      REQUIRE(static_cast<int>(bounds->size()) == threads + 1);
+      CHECK(bounds->front() == 0);
+      CHECK(bounds->back() == nf);
+      for (int t = 0; t < threads; ++t) CHECK((*bounds)[t] <= (*bounds)[t + 1]);
+    }
+    // The force loop's shares: equal in its weight (slots, a quarter per row, one per wall
+    // candidate) to within one row's largest weight.
+    auto weight = [&](int i) {
+      return (l.row[i + 1] - l.row[i]) + (l.base_row[i + 1] - l.base_row[i]) + 0.25 +
+             (p.z[i] < p.radius[i] + skin ? 1.0 : 0.0);
+    };
+    double total = 0.0;
+    for (int i = 0; i < nf; ++i) total += weight(i);
+    for (int t = 0; t < threads; ++t) {
+      double share = 0.0;
+      for (int i = l.part[t]; i < l.part[t + 1]; ++i) share += weight(i);
+      CHECK(std::fabs(share - total / threads) <= 2.0 * max_row + 1.25);
+    }
+    // Owners.
+    for (int i = 0; i < nf; ++i) {
+      for (int k = l.row[i]; k < l.row[i + 1]; ++k) CHECK(l.owner[k] == i);
+      for (int k = l.base_row[i]; k < l.base_row[i + 1]; ++k) CHECK(l.base_owner[k] == i);
+    }
+    // Each slot's reaction: the partner itself in the row's own range, else a ghost of the
+    // row's thread's block, each ghost used by one slot only, numbered in slot order.
+    std::vector<int> used(l.n_ghost(), 0);
+    for (int t = 0; t < threads; ++t)
+      for (int i = l.part[t]; i < l.part[t + 1]; ++i)
+        for (int k = l.row[i]; k < l.row[i + 1]; ++k) {
+          const int j = l.j[k], w = l.write[k];
+          if (j < l.part[t + 1]) {
+            CHECK(w == j);
+          } else {
+            const int g = w - n;
+            REQUIRE((g >= l.ghost_part[t] && g < l.ghost_part[t + 1]));
+            CHECK(l.ghost_target[g] == j);
+            ++used[g];
+          }
+        }
+    for (int g = 0; g < l.n_ghost(); ++g) CHECK(used[g] == 1);
+    if (threads == 1) CHECK(l.n_ghost() == 0);
+    if (threads > 1) CHECK(l.n_ghost() > 0);  // the scene's ranges share a boundary
+    // Every ghost summed once, by the kick range that holds its partner, in ghost order.
+    std::vector<int> summed(l.n_ghost(), 0);
+    for (int t = 0; t < threads; ++t)
+      for (int q = l.ghost_apply_part[t]; q < l.ghost_apply_part[t + 1]; ++q) {
+        const int g = l.ghost_apply[q];
+        ++summed[g];
+        CHECK(l.ghost_target[g] >= l.kick_part[t]);
+        CHECK(l.ghost_target[g] < l.kick_part[t + 1]);
+        if (q > l.ghost_apply_part[t]) CHECK(g > l.ghost_apply[q - 1]);
+      }
+    for (int g = 0; g < l.n_ghost(); ++g) CHECK(summed[g] == 1);
+    // Wall candidates: exactly those within the skin of the floor, by the force loop's ranges.
+    std::vector<int> wall;
+    for (int i = 0; i < nf; ++i)
+      if (p.z[i] < p.radius[i] + skin) wall.push_back(i);
+    CHECK(l.wall == wall);
+    for (int t = 0; t < threads; ++t)
+      for (int q = l.wall_part[t]; q < l.wall_part[t + 1]; ++q) {
+        CHECK(l.wall[q] >= l.part[t]);
+        CHECK(l.wall[q] < l.part[t + 1]);
+      }
+  }
 }

@@ -149,8 +149,8 @@ class Engine {
   // scans: sort_for_rebuild (one thread), permute_share and save_springs (each thread its share
   // of the arrays and its own rows of the old list), reference_and_bin (one thread, while
   // another sorts the saved springs: SpringStore::finish), reference_velocities and the
-  // builder's rows (each thread a range of the new rows), assemble_lists (one thread),
-  // restore_springs (each thread its own rows of the new list).
+  // builder's rows (each thread a range of the new rows), assemble_lists (one thread, while
+  // another runs finish_owners), restore_springs (each thread its own rows of the new list).
   // rebuild() runs them all on one thread.
   void rebuild();
   // The touching pairs' springs of rows [begin, end) of the old list, kept into shard `shard`
@@ -169,10 +169,14 @@ class Engine {
   void reference_velocities(int begin, int end);  // ur_, vr_ of flowing particles [begin, end)
   void set_reference_velocities();  // ur_, vr_ from flow_ at the reference heights
   void set_skin(double skin);       // skin_ and cutoff_
-  // The builder's ranges joined, thread partitions, ghosts (after the springs' sort).
-  void assemble_lists();
+  // The builder's ranges joined, thread partitions, ghosts (after the springs' sort), and
+  // with_owners the slots' owners and packed positions too (else another thread's:
+  // finish_owners).
+  void assemble_lists(bool with_owners);
   void restore_springs(int begin, int end);  // rows [begin, end) of the new list
-  void finish_lists();
+  void finish_lists();       // finish_partition, then finish_owners
+  void finish_partition();   // the lists joined, partitions, ghosts; the force sums sized
+  void finish_owners();      // the slots' owners, the springs sized, the positions packed
   void build_lists_and_extend();
   // The forces of the current state, outside a step (at the start, after settling): the
   // springs are not advanced, as no time passes (LAMMPS's setup does the same).

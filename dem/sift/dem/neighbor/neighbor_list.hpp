@@ -79,8 +79,9 @@ CellOrder cell_order(const Particles& p, Box box, double cutoff);
 // Builds both lists in three phases, so that the threads of a parallel region share the
 // expensive middle one: prepare (bin the particles, one thread), rows (the partners of a range
 // of rows, any thread, disjoint ranges at once), finish (concatenate the ranges, thread
-// partition, ghosts, wall candidates; one thread). The lists do not depend on how the rows were
-// split into ranges: bitwise the same for any thread count.
+// partition, ghosts, wall candidates; one thread, while another may run finish_owners). The
+// lists do not depend on how the rows were split into ranges: bitwise the same for any thread
+// count.
 class NeighborBuilder {
  public:
   // xr, yr, zr: reference positions (wrapped, internal order); they must outlive rows().
@@ -91,10 +92,13 @@ class NeighborBuilder {
   int ranges() const { return static_cast<int>(range_.size()); }
   // The rows of range r (of ranges()): [n_flow r / ranges, n_flow (r + 1) / ranges).
   void rows(int r);
-  // The springs are sized but not set: the caller sets every slot afterwards (the engine
-  // restores the history and zeroes the rest, each thread its own rows). Throws
-  // std::runtime_error for a row longer than max_row (a collapsed packing).
+  // The rows joined, thread partitions, ghosts, wall candidates. Throws std::runtime_error for
+  // a row longer than max_row (a collapsed packing).
   void finish(bool floor_wall, int threads, NeighborList& out);
+  // The slots' owners, and the springs sized but not set: the caller sets every slot
+  // afterwards (the engine restores the history and zeroes the rest, each thread its own
+  // rows). It writes only those members of out, so another thread may run it during finish().
+  void finish_owners(NeighborList& out) const;
 
  private:
   struct alignas(thread_private_alignment) Range {  // one thread's, apart from the others'
