@@ -14,8 +14,10 @@ int sweep_command(const std::string& sweep_file, const coupling::SweepOptions& o
       return exit_ok;
     case Status::helper_rank:
       return exit_ok;
-    case Status::refused:  // rank 0 printed the error
-      return exit_usage;
+    // Rank 0 reports the error and exits with exit_usage, which is the job's status. A helper
+    // rank exiting non-zero first made mpirun kill rank 0 before it had printed the error.
+    case Status::refused:
+      return exit_ok;
     case Status::interrupted:
       fmt::print(stderr, "sweep: interrupted; {} of {} runs complete. Run the same command again "
                          "to resume (complete runs are skipped, unfinished ones continue from "

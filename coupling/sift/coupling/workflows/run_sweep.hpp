@@ -21,7 +21,7 @@ struct SweepResult {
     summarised,   // rank 0 after all runs: `text` is the summary table
     interrupted,  // a run was interrupted (signal); the same command resumes
     helper_rank,  // a rank other than 0, its share done (rank 0 summarises)
-    refused,      // a rank other than 0 whose rank 0 reported bad input
+    refused,      // a rank other than 0 whose rank 0 reports bad input (and exits 2)
   };
   Status status = Status::planned;
   std::string text;
