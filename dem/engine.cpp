@@ -207,7 +207,8 @@ void Engine::rebuild() {
   reference_velocities(0, nf);
   builder_.rows(0);
   pending_springs_.finish(static_cast<int>(p_.size()));
-  assemble_lists(true);
+  assemble_lists();
+  finish_owners();
   restore_springs(0, nf);
 }
 
@@ -305,9 +306,9 @@ void Engine::set_reference_velocities() {
   reference_velocities(0, nf);
 }
 
-void Engine::assemble_lists(bool with_owners) {
+void Engine::assemble_lists() {
   try {
-    if (with_owners) finish_lists(); else finish_partition();
+    finish_partition();
   } catch (const SimulationError&) {
     throw;
   } catch (const std::runtime_error& e) {
@@ -571,8 +572,9 @@ void Engine::advance_impl(long long n) {
         // sets its share of the reference velocities and finds the partners of its share of
         // the new rows; thread 0 assembles the lists while the last thread fills the slots'
         // owners and packs the positions; every thread restores the springs of its own new
-        // rows (which only it reads in the force loop, so no barrier follows). One thread works alone only where the work is
-        // a scan that cannot be split without changing its order.
+        // rows (which only it reads in the force loop, so no barrier follows). One thread
+        // works alone only where the work is a scan that cannot be split without changing its
+        // order.
         auto alone = [&](auto&& work) {
           if (t == 0 && !error) {
             try {
@@ -630,7 +632,8 @@ void Engine::advance_impl(long long n) {
         help(owners_error, [&] { finish_owners(); });
         alone([&] {
           if (sort_error) std::rethrow_exception(sort_error);
-          assemble_lists(helper == 0);
+          assemble_lists();
+          if (helper == 0) finish_owners();
         });
         if (error || owners_error) break;
         restore_springs(nl_.part[t], nl_.part[t + 1]);

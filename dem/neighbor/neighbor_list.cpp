@@ -225,14 +225,15 @@ void NeighborBuilder::finish(bool floor_wall, int threads, NeighborList& out) {
     const int begin = out.part[t], end = out.part[t + 1];
     std::copy(out.j.begin() + out.row[begin], out.j.begin() + out.row[end],
               out.write.begin() + out.row[begin]);
-    for (int i = begin; i < end && end < nf; ++i) {
-      int k = out.row[i + 1];
-      while (k > out.row[i] && out.j[k - 1] >= end) --k;
-      for (; k < out.row[i + 1]; ++k) {
-        out.write[k] = n + out.n_ghost();
-        out.ghost_target.push_back(out.j[k]);
+    if (end < nf)
+      for (int i = begin; i < end; ++i) {
+        int k = out.row[i + 1];
+        while (k > out.row[i] && out.j[k - 1] >= end) --k;
+        for (; k < out.row[i + 1]; ++k) {
+          out.write[k] = n + out.n_ghost();
+          out.ghost_target.push_back(out.j[k]);
+        }
       }
-    }
     out.ghost_part[t + 1] = out.n_ghost();
   }
   // The per-particle passes: a particle's kick, drift and force copy, and as much again for
@@ -241,7 +242,7 @@ void NeighborBuilder::finish(bool floor_wall, int threads, NeighborList& out) {
   {
     std::vector<int> ghosts_at(nf, 0);
     for (int target : out.ghost_target) ++ghosts_at[target];
-    split(out.kick_part, [&](int i) { return 1.0 + 1.0 * ghosts_at[i]; });
+    split(out.kick_part, [&](int i) { return 1.0 + ghosts_at[i]; });
   }
   out.ghost_apply_part.assign(threads + 1, 0);
   auto kick_owner = [&](int i) {
@@ -277,8 +278,8 @@ void NeighborBuilder::finish_owners(NeighborList& out) const {
   int* __restrict owner = out.owner.data();
   int* __restrict base_owner = out.base_owner.data();
   for (const Range& r : range_)
-    for (int k = 0; k < r.last - r.first; ++k) {
-      const int i = r.first + k;
+    for (std::size_t k = 0; k < r.row_len.size(); ++k) {
+      const int i = r.first + static_cast<int>(k);
       for (int m = 0; m < r.row_len[k]; ++m) *owner++ = i;
       for (int m = 0; m < r.base_len[k]; ++m) *base_owner++ = i;
     }

@@ -169,10 +169,9 @@ class Engine {
   void reference_velocities(int begin, int end);  // ur_, vr_ of flowing particles [begin, end)
   void set_reference_velocities();  // ur_, vr_ from flow_ at the reference heights
   void set_skin(double skin);       // skin_ and cutoff_
-  // The builder's ranges joined, thread partitions, ghosts (after the springs' sort), and
-  // with_owners the slots' owners and packed positions too (else another thread's:
-  // finish_owners).
-  void assemble_lists(bool with_owners);
+  // finish_partition, its errors as SimulationError (after the springs' sort; finish_owners
+  // is the caller's, on this thread or another).
+  void assemble_lists();
   void restore_springs(int begin, int end);  // rows [begin, end) of the new list
   void finish_lists();       // finish_partition, then finish_owners
   void finish_partition();   // the lists joined, partitions, ghosts; the force sums sized
