@@ -216,14 +216,19 @@ void Engine::save_springs(int shard, int begin, int end) {
   if (nl_.row.empty()) return;  // the first build
   SpringStore& springs = pending_springs_;
   const int* __restrict next = new_index_.data();
+  // Room for every slot of the rows: the springs are saved without a branch per slot.
+  springs.reserve(shard, static_cast<std::size_t>(nl_.row[end] - nl_.row[begin]) +
+                             (nl_.base_row[end] - nl_.base_row[begin]));
+  const double *xi_x = nl_.xi_x.data(), *xi_y = nl_.xi_y.data(), *xi_z = nl_.xi_z.data();
+  const double *bxi_x = nl_.bxi_x.data(), *bxi_y = nl_.bxi_y.data(), *bxi_z = nl_.bxi_z.data();
   for (int i = begin; i < end; ++i) {
     for (int k = nl_.row[i]; k < nl_.row[i + 1]; ++k)
-      if (nl_.xi_x[k] != 0.0 || nl_.xi_y[k] != 0.0 || nl_.xi_z[k] != 0.0)
-        springs.add(shard, next[i], next[nl_.j[k]], nl_.xi_x[k], nl_.xi_y[k], nl_.xi_z[k]);
+      springs.add_if(shard, xi_x[k] != 0.0 || xi_y[k] != 0.0 || xi_z[k] != 0.0, next[i],
+                     next[nl_.j[k]], xi_x[k], xi_y[k], xi_z[k]);
     // Base particles are never re-sorted.
     for (int k = nl_.base_row[i]; k < nl_.base_row[i + 1]; ++k)
-      if (nl_.bxi_x[k] != 0.0 || nl_.bxi_y[k] != 0.0 || nl_.bxi_z[k] != 0.0)
-        springs.add(shard, next[i], nl_.base_j[k], nl_.bxi_x[k], nl_.bxi_y[k], nl_.bxi_z[k]);
+      springs.add_if(shard, bxi_x[k] != 0.0 || bxi_y[k] != 0.0 || bxi_z[k] != 0.0, next[i],
+                     nl_.base_j[k], bxi_x[k], bxi_y[k], bxi_z[k]);
   }
 }
 
@@ -232,23 +237,45 @@ void Engine::sort_for_rebuild(int threads, long long step) {
   const std::size_t n = p_.size();
 
   // Wrap into the box, then sort the flowing particles by cell (locality in the loops). The
-  // wraps' share of the potential energy is kept so that Energy sees unwrapped positions.
-  for (int i = 0; i < nf; ++i) {
-    const double kx = std::floor(p_.x[i] / box_.length), ky = std::floor(p_.y[i] / box_.width);
-    p_.x[i] -= box_.length * kx;
-    p_.y[i] -= box_.width * ky;
-    unwrap_potential_ -= p_.mass[i] * (gravity_.x() * box_.length * kx + gravity_.y() * box_.width * ky);
+  // wraps' share of the potential energy is kept so that Energy sees unwrapped positions. Few
+  // particles wrap between two builds and adding a zero changes no sum, so the shifts are
+  // found a block at a time (a loop that vectorises) and only the wraps are added to the sum
+  // (a serial chain of adds over every particle was 24 us a build on the soft paper scene).
+  {
+    constexpr int block = 64;
+    double* __restrict x = p_.x.data();
+    double* __restrict y = p_.y.data();
+    const double length = box_.length, width = box_.width;
+    for (int b = 0; b < nf; b += block) {
+      const int m = std::min(block, nf - b);
+      double kx[block], ky[block];
+#pragma omp simd
+      for (int q = 0; q < m; ++q) {
+        kx[q] = std::floor(x[b + q] / length), ky[q] = std::floor(y[b + q] / width);
+        x[b + q] -= length * kx[q];
+        y[b + q] -= width * ky[q];
+      }
+      for (int q = 0; q < m; ++q)
+        if (kx[q] != 0.0 || ky[q] != 0.0)
+          unwrap_potential_ -= p_.mass[b + q] * (gravity_.x() * length * kx[q] +
+                                                 gravity_.y() * width * ky[q]);
+    }
   }
   // The skin of this build, from how long the last list lasted (flow_ is still the last build's).
   if (params_.adaptive_skin && step > flow_.bound.step)
     set_skin(AdaptiveSkin{params_.skin}.next(skin_, step - flow_.bound.step));
-  order_ = cell_order(p_, box_, cutoff_);
+  cell_order(p_, box_, cutoff_, order_);
   new_index_.resize(nf);
   for (int k = 0; k < nf; ++k) new_index_[order_.order[k]] = k;
 
   // What permute_share needs, allocated here so that nothing allocates in the shared phase.
   permuted_.clear();
-  for (auto* v : p_.doubles()) permuted_.push_back(v);
+  // The forces and torques are not permuted: inside advance() the kicks read them from the
+  // pair loop's records, which the force loop rewrites in the new order, and the arrays are
+  // set from those after the last step (every rebuild is followed by a force evaluation).
+  for (auto* v : p_.doubles())
+    if (v != &p_.fx && v != &p_.fy && v != &p_.fz && v != &p_.tx && v != &p_.ty && v != &p_.tz)
+      permuted_.push_back(v);
   for (auto* v : {&wxi_x_, &wxi_y_, &wxi_z_}) permuted_.push_back(v);
   permute_scratch_.resize(threads);
   for (auto& w : permute_scratch_) w.resize(nf);
@@ -317,20 +344,38 @@ void Engine::assemble_lists() {
   ++rebuilds_;
 }
 
+// Every slot of the rows zeroed, then each saved spring of a row put into its slot. A row's
+// springs are its touching pairs, a few of its slots: searching a slot for each spring takes
+// fewer (and better predicted) branches than searching the springs for each slot. The rows'
+// keys are the lower ones of their pairs (half list j > i; base particles come after the
+// flowing ones), so every spring is found as saved, oriented for the row.
 void Engine::restore_springs(int begin, int end) {
   const SpringStore& springs = pending_springs_;
+  const int nf = p_.n_flow;
+  double *xi_x = nl_.xi_x.data(), *xi_y = nl_.xi_y.data(), *xi_z = nl_.xi_z.data();
+  double *bxi_x = nl_.bxi_x.data(), *bxi_y = nl_.bxi_y.data(), *bxi_z = nl_.bxi_z.data();
+  const int *j = nl_.j.data(), *base_j = nl_.base_j.data();
   for (int i = begin; i < end; ++i) {
-    for (int k = nl_.row[i]; k < nl_.row[i + 1]; ++k)
-      if (!springs.find(i, nl_.j[k], nl_.xi_x[k], nl_.xi_y[k], nl_.xi_z[k]))
-        nl_.xi_x[k] = nl_.xi_y[k] = nl_.xi_z[k] = 0.0;
-    for (int k = nl_.base_row[i]; k < nl_.base_row[i + 1]; ++k)
-      if (!springs.find(i, nl_.base_j[k], nl_.bxi_x[k], nl_.bxi_y[k], nl_.bxi_z[k]))
-        nl_.bxi_x[k] = nl_.bxi_y[k] = nl_.bxi_z[k] = 0.0;
+    const int k0 = nl_.row[i], k1 = nl_.row[i + 1];
+    const int b0 = nl_.base_row[i], b1 = nl_.base_row[i + 1];
+    for (int k = k0; k < k1; ++k) xi_x[k] = xi_y[k] = xi_z[k] = 0.0;
+    for (int k = b0; k < b1; ++k) bxi_x[k] = bxi_y[k] = bxi_z[k] = 0.0;
+    for (const SpringStore::Record& s : springs.of(i)) {
+      if (s.hi < nf) {
+        int k = k0;
+        while (k < k1 && j[k] != s.hi) ++k;
+        if (k < k1) xi_x[k] = s.x, xi_y[k] = s.y, xi_z[k] = s.z;
+      } else {
+        int k = b0;
+        while (k < b1 && base_j[k] != s.hi) ++k;
+        if (k < b1) bxi_x[k] = s.x, bxi_y[k] = s.y, bxi_z[k] = s.z;
+      }
+    }
   }
 }
 
 template <bool Record>
-double Engine::force_phase(int t, double spring_dt) {
+double Engine::force_phase(int t, double spring_dt, bool set_records) {
   const int n = static_cast<int>(p_.size());
   ForceView<Law> v{p_.x.data(),  p_.y.data(),  p_.z.data(),  p_.vx.data(), p_.vy.data(),
               p_.vz.data(), p_.wx.data(), p_.wy.data(), p_.wz.data(), p_.radius.data(),
@@ -341,12 +386,13 @@ double Engine::force_phase(int t, double spring_dt) {
   SlotRecord wrec{wrec_fx_.data(), wrec_fy_.data(), wrec_fz_.data(), wrec_on_.data()};
   const double gx = gravity_.x(), gy = gravity_.y(), gz = gravity_.z();
   const int b = nl_.part[t], e = nl_.part[t + 1];
-  for (int i = b; i < e; ++i) {
-    const double m = p_.mass[i];
-    double* r = acc_.record(i);
-    r[0] = m * gx, r[1] = m * gy, r[2] = m * gz, r[3] = 0.0;
-    r[4] = r[5] = r[6] = r[7] = 0.0;
-  }
+  if (set_records)
+    for (int i = b; i < e; ++i) {
+      const double m = p_.mass[i];
+      double* r = acc_.record(i);
+      r[0] = m * gx, r[1] = m * gy, r[2] = m * gz, r[3] = 0.0;
+      r[4] = r[5] = r[6] = r[7] = 0.0;
+    }
   for (int g = n + nl_.ghost_part[t]; g < n + nl_.ghost_part[t + 1]; ++g)
     std::fill_n(acc_.record(g), ForceAccumulator::stride, 0.0);
   double w = contact_rows<Law, Record, true>(v, b, e, nl_.row.data(), nl_.owner.data(),
@@ -363,8 +409,8 @@ double Engine::force_phase(int t, double spring_dt) {
 }
 
 // After the barrier that ends the force loops: the ghosts onto the own kick range, in ghost
-// order, then that range's sums into Particles' arrays.
-void Engine::ghost_phase(int t) {
+// order, then (copy) that range's sums into Particles' arrays.
+void Engine::ghost_phase(int t, bool copy) {
   const int n = static_cast<int>(p_.size());
   for (int q = nl_.ghost_apply_part[t]; q < nl_.ghost_apply_part[t + 1]; ++q) {
     const int g = nl_.ghost_apply[q];
@@ -372,6 +418,7 @@ void Engine::ghost_phase(int t) {
     const double* h = acc_.record(n + g);
     for (int c : {0, 1, 2, 4, 5, 6}) r[c] += h[c];
   }
+  if (!copy) return;
   double* __restrict fx = p_.fx.data();
   double* __restrict fy = p_.fy.data();
   double* __restrict fz = p_.fz.data();
@@ -395,7 +442,7 @@ void Engine::compute_forces() {
     const int t = omp_get_thread_num();
     if (t == 0) team = omp_get_num_threads();
     if (omp_get_num_threads() == threads_) {
-      worst = std::max(worst, force_phase<Record>(t, 0.0));
+      worst = std::max(worst, force_phase<Record>(t, 0.0, true));
 #pragma omp barrier
       ghost_phase(t);
     }
@@ -535,6 +582,7 @@ template <bool Record>
 void Engine::advance_impl(long long n) {
   if (n <= 0) return;
   const double h = 0.5 * dt_;
+  const double gravity[3] = {gravity_.x(), gravity_.y(), gravity_.z()};
   const long long step0 = step_;  // read before the region: thread 0 writes step_ inside it
   std::vector<double> moved(threads_, 0.0), overlap(threads_, 0.0);
   std::exception_ptr error;
@@ -560,11 +608,13 @@ void Engine::advance_impl(long long n) {
       const double tau = static_cast<double>(step - bound.step) * dt_;
       moved[t] = kick_drift(p_, xr_.data(), yr_.data(), zr_.data(), ur_.data(), vr_.data(), tau,
                             nl_.kick_part[t], nl_.kick_part[t + 1], h, dt_, packed_.data(),
-                            s > 0);
+                            s > 0, s > 0 ? acc_.data() : nullptr, gravity);
       barrier.arrive_and_wait();
       double worst = 0.0;
       for (double m : moved) worst = std::max(worst, m);  // +inf: a non-finite state
-      if (!std::isfinite(worst) || !bound.holds(std::sqrt(worst), tau, skin, cutoff, box_)) {
+      const bool rebuilt =
+          !std::isfinite(worst) || !bound.holds(std::sqrt(worst), tau, skin, cutoff, box_);
+      if (rebuilt) {
         // The rebuild, in six phases between barriers: thread 0 wraps and finds the new
         // order; every thread permutes its share of the arrays and saves the springs of its
         // own rows of the old list (by the particles' new indices); thread 0 measures the
@@ -638,7 +688,9 @@ void Engine::advance_impl(long long n) {
         if (error || owners_error) break;
         restore_springs(nl_.part[t], nl_.part[t + 1]);
       }
-      overlap[t] = force_phase<Record>(t, dt_);
+      // The kick set the particles' records (kick_drift), but for the first step's (it read
+      // the arrays) and after a rebuild (the records are in the old order).
+      overlap[t] = force_phase<Record>(t, dt_, s == 0 || rebuilt);
       barrier.arrive_and_wait();
       if (t == 0) {
         step_ = step;
@@ -660,7 +712,9 @@ void Engine::advance_impl(long long n) {
         }
         break;
       }
-      ghost_phase(t);
+      // The sums go into Particles' arrays after the last step only: until then the next
+      // step's kick reads them from the records.
+      ghost_phase(t, s + 1 == n);
       // The closing kick; inside the region it is the next step's opening pass (kick_drift).
       if (s + 1 == n) kick(p_, nl_.kick_part[t], nl_.kick_part[t + 1], h);
     }

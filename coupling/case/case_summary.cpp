@@ -45,16 +45,16 @@ struct HostFactors {
   const char* accuracy;  // what the calibration's own runs showed
 };
 
-// Zen 5, AVX-512, the engine of 2026-12-25 (docs/performance.md, "False sharing, and a
-// balance per phase on two threads"). Fitted exactly to the soft and the stiff paper case to 4 s, on
-// each thread count; checked against the soft case to 100 s on two threads and the demo and
-// the quick case on one and two (performance.md's table; the soft case to 100 s 1.03). Two
-// threads gain nothing here up to the demo's 1 107 particles (they ran it at 0.98x one
-// thread's speed, the quick case's 373 at 0.54x) and the full gain at the paper scene's
+// Zen 5, AVX-512, the engine of 2026-12-25, second session (docs/performance.md, "The
+// rebuild's passes, and the forces kept in their records"). Fitted exactly to the soft and the
+// stiff paper case to 4 s, on each thread count; checked against the soft case to 100 s on two
+// threads and the demo and the quick case on one and two (performance.md's table). Two
+// threads gain nothing here up to the demo's 1 107 particles (they ran it at 0.96x one
+// thread's speed, the quick case's 373 at about 0.5x) and the full gain at the paper scene's
 // 6 742; where between the ramp ends was not measured. The host's two-thread speed changes
 // by up to 20% from one hour to the next (performance.md): the fit is of one hour.
 constexpr HostFactors zen5_avx512{
-    {0.480, 0.474}, {1.331, 0.660}, 1100, 6000, "AVX-512 (Zen 5)",
+    {0.453, 0.469}, {1.061, 0.495}, 1100, 6000, "AVX-512 (Zen 5)",
     "the paper scene's runs within 10%, small scenes' on one thread within 15%"};
 
 // Zen 3, AVX2 only (the DEM's SIMD loops at half the width), the engine of 2026-12-18, second

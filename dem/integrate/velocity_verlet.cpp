@@ -12,14 +12,35 @@ void kick_arrays(int n, double h, double* __restrict v, const double* __restrict
   for (int i = 0; i < n; ++i) v[i] += h * inv[i] * f[i];
 }
 
-template <int Kicks>
+// The forces and torques as Particles' arrays, or as the pair loop's accumulator records
+// (ForceAccumulator: f at 0-2, t at 4-6 of eight doubles); the same values either way.
+struct ForceArrays {
+  const double *__restrict fx, *__restrict fy, *__restrict fz;
+  const double *__restrict tx, *__restrict ty, *__restrict tz;
+  double f(int c, int i) const { return (c == 0 ? fx : c == 1 ? fy : fz)[i]; }
+  double t(int c, int i) const { return (c == 0 ? tx : c == 1 ? ty : tz)[i]; }
+  void reset(int) const {}
+};
+// The records are read and then set to the start of the next step's sums: the body force
+// (m_i g) and no torque.
+struct ForceRecords {
+  double* __restrict r;
+  const double* __restrict mass;
+  double gx, gy, gz;
+  double f(int c, int i) const { return r[8 * i + c]; }
+  double t(int c, int i) const { return r[8 * i + 4 + c]; }
+  void reset(int i) const {
+    double* q = r + 8 * i;
+    q[0] = mass[i] * gx, q[1] = mass[i] * gy, q[2] = mass[i] * gz, q[3] = 0.0;
+    q[4] = q[5] = q[6] = q[7] = 0.0;
+  }
+};
+
+template <int Kicks, class Forces>
 double kick_drift_arrays(int n, double h, double dt, double* __restrict x, double* __restrict y,
                          double* __restrict z, double* __restrict vx, double* __restrict vy,
                          double* __restrict vz, double* __restrict wx, double* __restrict wy,
-                         double* __restrict wz, const double* __restrict fx,
-                         const double* __restrict fy, const double* __restrict fz,
-                         const double* __restrict tx, const double* __restrict ty,
-                         const double* __restrict tz, const double* __restrict im,
+                         double* __restrict wz, Forces F, const double* __restrict im,
                          const double* __restrict ii, const double* __restrict xr,
                          const double* __restrict yr, const double* __restrict zr,
                          const double* __restrict ur, const double* __restrict vr, double tau,
@@ -30,13 +51,14 @@ double kick_drift_arrays(int n, double h, double dt, double* __restrict x, doubl
     // Kicks = 2: the last step's closing kick and this step's opening one, with the same forces,
     // as two updates written as kick_arrays writes one (so the same bits as two passes).
     for (int k = 0; k < Kicks; ++k) {
-      vx[i] += h * im[i] * fx[i];
-      vy[i] += h * im[i] * fy[i];
-      vz[i] += h * im[i] * fz[i];
-      wx[i] += h * ii[i] * tx[i];
-      wy[i] += h * ii[i] * ty[i];
-      wz[i] += h * ii[i] * tz[i];
+      vx[i] += h * im[i] * F.f(0, i);
+      vy[i] += h * im[i] * F.f(1, i);
+      vz[i] += h * im[i] * F.f(2, i);
+      wx[i] += h * ii[i] * F.t(0, i);
+      wy[i] += h * ii[i] * F.t(1, i);
+      wz[i] += h * ii[i] * F.t(2, i);
     }
+    F.reset(i);
     x[i] += dt * vx[i];
     y[i] += dt * vy[i];
     z[i] += dt * vz[i];
@@ -57,16 +79,25 @@ double kick_drift_arrays(int n, double h, double dt, double* __restrict x, doubl
 
 double kick_drift(Particles& p, const double* xr, const double* yr, const double* zr,
                   const double* ur, const double* vr, double tau, int begin, int end, double h,
-                  double dt, double* packed, bool closing_kick_first) {
+                  double dt, double* packed, bool closing_kick_first, double* force_records,
+                  const double* gravity) {
   const int b = begin;
   double check = 0.0;
-  const auto arrays = closing_kick_first ? kick_drift_arrays<2> : kick_drift_arrays<1>;
-  const double worst = arrays(
-      end - begin, h, dt, p.x.data() + b, p.y.data() + b, p.z.data() + b, p.vx.data() + b,
-      p.vy.data() + b, p.vz.data() + b, p.wx.data() + b, p.wy.data() + b, p.wz.data() + b,
-      p.fx.data() + b, p.fy.data() + b, p.fz.data() + b, p.tx.data() + b, p.ty.data() + b,
-      p.tz.data() + b, p.inv_mass.data() + b, p.inv_inertia.data() + b, xr + b, yr + b, zr + b,
-      ur + b, vr + b, tau, packed + 4 * static_cast<long>(b), check);
+  auto run = [&](auto forces) {
+    const auto arrays = closing_kick_first ? kick_drift_arrays<2, decltype(forces)>
+                                           : kick_drift_arrays<1, decltype(forces)>;
+    return arrays(end - begin, h, dt, p.x.data() + b, p.y.data() + b, p.z.data() + b,
+                  p.vx.data() + b, p.vy.data() + b, p.vz.data() + b, p.wx.data() + b,
+                  p.wy.data() + b, p.wz.data() + b, forces, p.inv_mass.data() + b,
+                  p.inv_inertia.data() + b, xr + b, yr + b, zr + b, ur + b, vr + b, tau,
+                  packed + 4 * static_cast<long>(b), check);
+  };
+  const double worst =
+      force_records
+          ? run(ForceRecords{force_records + 8 * static_cast<long>(b), p.mass.data() + b,
+                             gravity[0], gravity[1], gravity[2]})
+          : run(ForceArrays{p.fx.data() + b, p.fy.data() + b, p.fz.data() + b, p.tx.data() + b,
+                            p.ty.data() + b, p.tz.data() + b});
   // NaN or inf anywhere makes the sum non-finite.
   return std::isfinite(check) ? worst : HUGE_VAL;
 }

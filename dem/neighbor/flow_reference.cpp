@@ -1,5 +1,7 @@
 #include "sift/dem/neighbor/flow_reference.hpp"
 
+#include "sift/dem/neighbor/height_range.hpp"
+
 #include "sift/dem/particles.hpp"
 
 #include <algorithm>
@@ -12,11 +14,9 @@ FlowReference FlowReference::measure(const Particles& p, double bin, long long s
   r.bound.step = step;
   const int nf = p.n_flow;
   if (nf == 0) return r;
-  double z_min = p.z[0], z_max = p.z[0];
-  for (int i = 0; i < nf; ++i) {
-    if (!std::isfinite(p.z[i])) return r;  // V = 0; the state check names the particle
-    z_min = std::min(z_min, p.z[i]), z_max = std::max(z_max, p.z[i]);
-  }
+  if (!all_finite(p.z.data(), nf)) return r;  // V = 0; the state check names the particle
+  const HeightRange range = height_range(p.z.data(), nf);
+  const double z_min = range.lo, z_max = range.hi;
   // A particle flung far above the flow must not make the bins unbounded: at most max_bins.
   bin = std::max(bin, (z_max - z_min) / max_bins);
   const int nb = static_cast<int>((z_max - z_min) / bin) + 1;

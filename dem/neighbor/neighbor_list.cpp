@@ -1,5 +1,7 @@
 #include "sift/dem/neighbor/neighbor_list.hpp"
 
+#include "sift/dem/neighbor/height_range.hpp"
+
 #include "sift/dem/particles.hpp"
 
 #include <algorithm>
@@ -19,32 +21,45 @@ double max_radius(const Particles& p) {
 }
 
 CellGrid grid_for(const Particles& p, const double* zr, Box box, double cutoff) {
-  double z_min = 0.0, z_max = 0.0;
-  if (p.size() > 0) z_min = z_max = zr[0];
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    z_min = std::min(z_min, zr[k]);
-    z_max = std::max(z_max, zr[k]);
-  }
-  return CellGrid::fit(box.length, box.width, z_min, z_max, cutoff);
+  const HeightRange z = p.size() > 0 ? height_range(zr, p.size()) : HeightRange{0.0, 0.0};
+  return CellGrid::fit(box.length, box.width, z.lo, z.hi, cutoff);
 }
 
 // Particles [first, last) binned by cell: CSR start per cell and the members in index order.
+// The cells are found once, in a pass of their own that vectorises (cell[k - first]); the
+// counts and the placing read them.
 void bin(const CellGrid& g, const double* xr, const double* yr, const double* zr, int first,
-         int last, std::vector<int>& start, std::vector<int>& members) {
+         int last, std::vector<int>& start, std::vector<int>& members, std::vector<int>& cell) {
+  cell.resize(last - first);
+  int* __restrict c = cell.data();
+  for (int k = first; k < last; ++k) c[k - first] = g.cell(xr[k], yr[k], zr[k]);
   start.assign(g.size() + 1, 0);
-  for (int k = first; k < last; ++k) ++start[g.cell(xr[k], yr[k], zr[k]) + 1];
-  for (int c = 0; c < g.size(); ++c) start[c + 1] += start[c];
+  for (int k = 0; k < last - first; ++k) ++start[c[k] + 1];
+  for (int q = 0; q < g.size(); ++q) start[q + 1] += start[q];
   members.resize(last - first);
   std::vector<int> fill(start.begin(), start.end() - 1);
-  for (int k = first; k < last; ++k) members[fill[g.cell(xr[k], yr[k], zr[k])]++] = k;
+  for (int k = 0; k < last - first; ++k) members[fill[c[k]]++] = first + k;
+}
+
+// The m <= 3 values of v in ascending order, into out.
+void ascending(const int* v, int m, int* out) {
+  for (int k = 0; k < m; ++k) {
+    int q = k;
+    for (; q > 0 && out[q - 1] > v[k]; --q) out[q] = out[q - 1];
+    out[q] = v[k];
+  }
 }
 
 }  // namespace
 
+void cell_order(const Particles& p, Box box, double cutoff, CellOrder& o) {
+  o.grid = grid_for(p, p.z.data(), box, cutoff);
+  bin(o.grid, p.x.data(), p.y.data(), p.z.data(), 0, p.n_flow, o.start, o.order, o.cell);
+}
+
 CellOrder cell_order(const Particles& p, Box box, double cutoff) {
   CellOrder o;
-  o.grid = grid_for(p, p.z.data(), box, cutoff);
-  bin(o.grid, p.x.data(), p.y.data(), p.z.data(), 0, p.n_flow, o.start, o.order);
+  cell_order(p, box, cutoff, o);
   return o;
 }
 
@@ -63,11 +78,11 @@ void NeighborBuilder::prepare(const Particles& p, const double* xr, const double
     std::iota(fmem_.begin(), fmem_.end(), 0);
     sorted_ = true;
   } else {
-    bin(grid_, xr, yr, zr, 0, nf, fstart_, fmem_);
+    bin(grid_, xr, yr, zr, 0, nf, fstart_, fmem_, scratch_);
     sorted_ = true;
     for (int m = 0; m < nf && sorted_; ++m) sorted_ = fmem_[m] == m;
   }
-  bin(grid_, xr, yr, zr, nf, n, bstart_, bmem_);
+  bin(grid_, xr, yr, zr, nf, n, bstart_, bmem_, scratch_);
   range_.resize(std::max(1, ranges));
   const int nr = static_cast<int>(range_.size());
   for (int r = 0; r < nr; ++r) {
@@ -135,30 +150,41 @@ void NeighborBuilder::rows(int r) {
     };
     int n = 0;
     const std::size_t base_before = out.base_j.size();
-    for (int a = 0; a < mx; ++a)
-      for (int b = 0; b < my; ++b) {
-        // The cells z0..z1 of this column are one index range (z fastest), and the flowing
-        // particles are sorted by cell (Engine::sort_for_rebuild), so their members are the
-        // indices [fstart_[c0], fstart_[c1 + 1]): one run. The half list wants j > i only, so a
-        // run starts above i (with the particles sorted by cell, the columns below i's are
-        // skipped whole: half the distance tests are never made).
-        const int c0 = g.index(ax[a], ay[b], z0), c1 = g.index(ax[a], ay[b], z1);
-        if (sorted_) {
-          const int m0 = std::max(fstart_[c0], i + 1), m1 = fstart_[c1 + 1];
+    if (sorted_) {
+      // The cells z0..z1 of a column are one index range (z fastest), and the flowing
+      // particles are sorted by cell (Engine::sort_for_rebuild), so a column's members are the
+      // indices [fstart_[c0], fstart_[c1 + 1]): one run. The half list wants j > i only, so a
+      // run starts above i (the columns below i's are skipped whole: half the distance tests
+      // are never made). The columns in ascending index order give the runs in ascending
+      // order, so the row comes out sorted (a sort of each row was a third of this loop).
+      int sx[3], sy[3];
+      ascending(ax, mx, sx), ascending(ay, my, sy);
+      for (int a = 0; a < mx; ++a)
+        for (int b = 0; b < my; ++b) {
+          const int m0 = std::max(fstart_[g.index(sx[a], sy[b], z0)], i + 1);
+          const int m1 = fstart_[g.index(sx[a], sy[b], z1) + 1];
           if (m0 < m1) n = near_run(i, m0, m1, out.hit, cand, n);
-        } else {
+        }
+    } else {
+      for (int a = 0; a < mx; ++a)
+        for (int b = 0; b < my; ++b) {
+          const int c0 = g.index(ax[a], ay[b], z0), c1 = g.index(ax[a], ay[b], z1);
           for (int m = fstart_[c0]; m < fstart_[c1 + 1]; ++m)
             if (fmem_[m] > i && near(fmem_[m])) {
               if (static_cast<int>(cand.size()) <= n) cand.resize(2 * n + 1);
               cand[n++] = fmem_[m];
             }
         }
-        // Base partners in this fixed cell order (the order of their force sums).
+      // Ascending partner index: the partner's data is then read in memory order.
+      std::sort(cand.begin(), cand.begin() + n);
+    }
+    // Base partners in the fixed cell order of adjacent() (the order of their force sums).
+    for (int a = 0; a < mx; ++a)
+      for (int b = 0; b < my; ++b) {
+        const int c0 = g.index(ax[a], ay[b], z0), c1 = g.index(ax[a], ay[b], z1);
         for (int m = bstart_[c0]; m < bstart_[c1 + 1]; ++m)
           if (near(bmem_[m])) out.base_j.push_back(bmem_[m]);
       }
-    // Ascending partner index: the partner's data is then read in memory order.
-    std::sort(cand.begin(), cand.begin() + n);
     out.j.insert(out.j.end(), cand.begin(), cand.begin() + n);
     out.row_len.push_back(n);
     out.base_len.push_back(static_cast<int>(out.base_j.size() - base_before));
@@ -191,27 +217,29 @@ void NeighborBuilder::finish(bool floor_wall, int threads, NeighborList& out) {
   }
   const std::size_t ns = out.j.size();
 
-  // Equal shares of a per-row weight: bounds[t] is the first row of share t.
+  // Equal shares of an integer per-row weight: bounds[t] is the first row of share t, the first
+  // where the running weight reaches t / threads of the total. (Integers: exact sums in
+  // one-cycle adds, where a double's running sum was a chain of four-cycle ones.)
   auto split = [&](std::vector<int>& bounds, auto&& weight) {
     bounds.assign(threads + 1, nf);
     bounds[0] = 0;
-    double total = 0.0;
+    std::int64_t total = 0;
     for (int i = 0; i < nf; ++i) total += weight(i);
-    double done = 0.0;
+    std::int64_t done = 0;
     int t = 1;
     for (int i = 0; i < nf && t < threads; ++i) {
       done += weight(i);
-      if (done >= total * t / threads) bounds[t++] = i + 1;
+      if (done * threads >= total * t) bounds[t++] = i + 1;
     }
   };
   auto wall_candidate = [&](int i) { return floor_wall && zr[i] < p.radius[i] + skin; };
   threads = std::max(1, threads);
-  // The force loop's work: its slots, with a little for each row and each wall candidate.
-  // Weights measured on the soft paper state (perf, Zen 5): a row's own cost about a quarter of
-  // a slot's.
+  // The force loop's work, in quarters of a slot's: its slots, with a little for each row and
+  // each wall candidate. Weights measured on the soft paper state (perf, Zen 5): a row's own
+  // cost about a quarter of a slot's.
   split(out.part, [&](int i) {
-    return (out.row[i + 1] - out.row[i]) + (out.base_row[i + 1] - out.base_row[i]) + 0.25 +
-           (wall_candidate(i) ? 1.0 : 0.0);
+    return 4 * ((out.row[i + 1] - out.row[i]) + (out.base_row[i + 1] - out.base_row[i])) + 1 +
+           (wall_candidate(i) ? 4 : 0);
   });
 
   // Reactions that leave a thread's range go to ghosts, numbered in slot order. The partners
@@ -240,9 +268,10 @@ void NeighborBuilder::finish(bool floor_wall, int threads, NeighborList& out) {
   // each ghost sum, whose record comes from the other core's cache (at a quarter of that the
   // thread with the ghosts still came late to the barrier by 4 us a step, soft paper state).
   {
-    std::vector<int> ghosts_at(nf, 0);
+    std::vector<int>& ghosts_at = scratch_;
+    ghosts_at.assign(nf, 0);
     for (int target : out.ghost_target) ++ghosts_at[target];
-    split(out.kick_part, [&](int i) { return 1.0 + ghosts_at[i]; });
+    split(out.kick_part, [&](int i) { return 1 + ghosts_at[i]; });
   }
   out.ghost_apply_part.assign(threads + 1, 0);
   auto kick_owner = [&](int i) {

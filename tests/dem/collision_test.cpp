@@ -141,12 +141,15 @@ struct Oblique {
   std::vector<double> ratio;    // per contact step
   double vt_before = 0.0, vt_after = 0.0;  // tangential velocity of the contact point (x)
   double vn_before = 0.0, vn_after = 0.0;
+  long long contact_rebuilds = 0;  // neighbour-list builds while the two touched
 };
 
-// Two small particles, the upper one moving down (speed vn) and sideways (vt).
-Oblique oblique(double restitution, double mu, double vn, double vt) {
+// Two small particles, the upper one moving down (speed vn) and sideways (vt); a fixed skin.
+Oblique oblique(double restitution, double mu, double vn, double vt, double skin = 0.2) {
   DemParams p = collision_params(restitution, mu);
   p.time_step = p.contact_time / 2000.0;
+  p.skin = skin;
+  p.adaptive_skin = false;
   Scene s = empty_box();
   add(s, 0, Vector3d(10, 10, 6.0002), Vector3d(vt, 0, -vn));
   add(s, 0, Vector3d(10, 10, 5.0));
@@ -168,6 +171,7 @@ Oblique oblique(double restitution, double mu, double vn, double vt) {
   out.vn_before = vn_rel();
   bool touched = false, done = false;
   for (int k = 0; k < 20000 && !done; ++k) {
+    const long long builds = e.rebuild_count();
     e.step();
     int n = 0;
     e.for_each_contact([&](int i, int j, const Vector3d& f, const Vector3d& c) {
@@ -186,6 +190,7 @@ Oblique oblique(double restitution, double mu, double vn, double vt) {
       if (ratio > 1.0 - 1e-9) ++out.sliding_steps;
     });
     if (n > 0) touched = true;
+    if (n > 0) out.contact_rebuilds += e.rebuild_count() - builds;
     if (touched && n == 0) done = true;
   }
   REQUIRE(done);
@@ -279,4 +284,24 @@ TEST_CASE("the lever arm of the surface velocity: DESIGN §2's contact point, or
       CHECK(e.forces()[1].x() == Approx(-gamma_t(m_sl) * (u * w + ul * wl)).epsilon(1e-12));
     }
   }
+}
+
+TEST_CASE("tangential springs survive the neighbour list's rebuilds in mid-contact",
+          "[dem][contact]") {
+  // The sticking collision again, with a skin so small that the list is rebuilt every few steps
+  // of the contact. Each rebuild re-sorts the particles and carries the springs across
+  // (Engine::save_springs, restore_springs): a spring lost or put in the wrong slot resets the
+  // tangential force, and the contact velocity no longer reverses as with the lasting list.
+  const Oblique lasting = oblique(1.0, 0.5, 0.1, 0.1);
+  const Oblique rebuilt = oblique(1.0, 0.5, 0.1, 0.1, 1e-5);
+  INFO("builds in contact: " << lasting.contact_rebuilds << " and " << rebuilt.contact_rebuilds);
+  CHECK(lasting.contact_rebuilds == 0);
+  CHECK(rebuilt.contact_rebuilds >= 20);
+  REQUIRE(rebuilt.contact_steps == lasting.contact_steps);
+  CHECK(rebuilt.vt_after / rebuilt.vt_before ==
+        Approx(lasting.vt_after / lasting.vt_before).epsilon(1e-9));
+  CHECK(rebuilt.vn_after / rebuilt.vn_before ==
+        Approx(lasting.vn_after / lasting.vn_before).epsilon(1e-9));
+  for (std::size_t k = 0; k < rebuilt.ratio.size(); k += 50)
+    CHECK(rebuilt.ratio[k] == Approx(lasting.ratio[k]).epsilon(1e-9));
 }

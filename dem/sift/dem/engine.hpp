@@ -185,8 +185,10 @@ class Engine {
   void advance_impl(long long n);
   // spring_dt: the time the tangential springs are advanced by (dt in a step, 0 outside one).
   template <bool Record>
-  double force_phase(int thread, double spring_dt);
-  void ghost_phase(int thread);
+  // set_records: set the own rows' records to the body force first (else the kick did).
+  double force_phase(int thread, double spring_dt, bool set_records);
+  // The ghosts onto the thread's kick range; copy: then its sums into Particles' arrays.
+  void ghost_phase(int thread, bool copy = true);
   void check_state(double worst_move) const;
   // The error of a parallel region whose team has `team` threads instead of threads_.
   std::exception_ptr team_error(int team) const;
@@ -204,7 +206,7 @@ class Engine {
 
   Particles p_;
   PackedPositions packed_;  // p_'s x, y, z, radius per particle, for the pair loop
-  ForceAccumulator acc_;    // the pair loop's sums (particles, then ghosts), copied into p_
+  ForceAccumulator acc_;    // the pair loop's sums (particles, then ghosts); into p_ after advance
   NeighborList nl_;
   NeighborBuilder builder_;
   SpringStore pending_springs_;  // springs by internal index across a rebuild

@@ -20,8 +20,14 @@ void kick(Particles& p, int begin, int end, double h);
 // nothing reads the full-step velocities, so the engine saves a pass over the particles.
 // packed: PackedPositions' records (x, y, z, a per particle), whose positions of [begin, end)
 // the same pass refreshes (the radii never change).
+// force_records: the forces and torques read from the pair loop's accumulator records
+// (ForceAccumulator's layout, indexed by particle) instead of Particles' arrays, and each
+// record then set to the start of the next sums, the body force m_i gravity (3 values) and no
+// torque. The engine copies the records into the arrays only after its last step, and the
+// force loop need not set its records again: two passes over every particle saved a step.
 double kick_drift(Particles& p, const double* xr, const double* yr, const double* zr,
                   const double* ur, const double* vr, double tau, int begin, int end, double h,
-                  double dt, double* packed, bool closing_kick_first = false);
+                  double dt, double* packed, bool closing_kick_first = false,
+                  double* force_records = nullptr, const double* gravity = nullptr);
 
 }  // namespace sift::dem

@@ -73,8 +73,11 @@ struct NeighborList {
 struct CellOrder {
   CellGrid grid;
   std::vector<int> start, order;
+  std::vector<int> cell;  // each particle's cell, in the order before the sort
 };
 CellOrder cell_order(const Particles& p, Box box, double cutoff);
+// The same into o, whose buffers keep their capacity from one rebuild to the next.
+void cell_order(const Particles& p, Box box, double cutoff, CellOrder& o);
 
 // Builds both lists in three phases, so that the threads of a parallel region share the
 // expensive middle one: prepare (bin the particles, one thread), rows (the partners of a range
@@ -116,6 +119,7 @@ class NeighborBuilder {
 
   CellGrid grid_;
   std::vector<int> fstart_, fmem_, bstart_, bmem_;
+  std::vector<int> scratch_;  // prepare: the cells of bin(); finish: ghosts per particle
   bool sorted_ = false;  // fmem_ is the identity: flowing particles are in cell order
   std::vector<Range> range_;
 };
