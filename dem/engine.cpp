@@ -387,12 +387,8 @@ double Engine::force_phase(int t, double spring_dt, bool set_records) {
   const double gx = gravity_.x(), gy = gravity_.y(), gz = gravity_.z();
   const int b = nl_.part[t], e = nl_.part[t + 1];
   if (set_records)
-    for (int i = b; i < e; ++i) {
-      const double m = p_.mass[i];
-      double* r = acc_.record(i);
-      r[0] = m * gx, r[1] = m * gy, r[2] = m * gz, r[3] = 0.0;
-      r[4] = r[5] = r[6] = r[7] = 0.0;
-    }
+    for (int i = b; i < e; ++i)
+      ForceAccumulator::set_body_force(acc_.record(i), p_.mass[i], gx, gy, gz);
   for (int g = n + nl_.ghost_part[t]; g < n + nl_.ghost_part[t + 1]; ++g)
     std::fill_n(acc_.record(g), ForceAccumulator::stride, 0.0);
   double w = contact_rows<Law, Record, true>(v, b, e, nl_.row.data(), nl_.owner.data(),

@@ -1,5 +1,7 @@
 #include "sift/dem/integrate/velocity_verlet.hpp"
 
+#include "sift/dem/force/force_accumulator.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -13,7 +15,7 @@ void kick_arrays(int n, double h, double* __restrict v, const double* __restrict
 }
 
 // The forces and torques as Particles' arrays, or as the pair loop's accumulator records
-// (ForceAccumulator: f at 0-2, t at 4-6 of eight doubles); the same values either way.
+// (ForceAccumulator's layout); the same values either way.
 struct ForceArrays {
   const double *__restrict fx, *__restrict fy, *__restrict fz;
   const double *__restrict tx, *__restrict ty, *__restrict tz;
@@ -27,13 +29,10 @@ struct ForceRecords {
   double* __restrict r;
   const double* __restrict mass;
   double gx, gy, gz;
-  double f(int c, int i) const { return r[8 * i + c]; }
-  double t(int c, int i) const { return r[8 * i + 4 + c]; }
-  void reset(int i) const {
-    double* q = r + 8 * i;
-    q[0] = mass[i] * gx, q[1] = mass[i] * gy, q[2] = mass[i] * gz, q[3] = 0.0;
-    q[4] = q[5] = q[6] = q[7] = 0.0;
-  }
+  static constexpr int stride = ForceAccumulator::stride, torque = ForceAccumulator::torque;
+  double f(int c, int i) const { return r[stride * i + c]; }
+  double t(int c, int i) const { return r[stride * i + torque + c]; }
+  void reset(int i) const { ForceAccumulator::set_body_force(r + stride * i, mass[i], gx, gy, gz); }
 };
 
 template <int Kicks, class Forces>
@@ -94,7 +93,8 @@ double kick_drift(Particles& p, const double* xr, const double* yr, const double
   };
   const double worst =
       force_records
-          ? run(ForceRecords{force_records + 8 * static_cast<long>(b), p.mass.data() + b,
+          ? run(ForceRecords{force_records + ForceAccumulator::stride * static_cast<long>(b),
+                             p.mass.data() + b,
                              gravity[0], gravity[1], gravity[2]})
           : run(ForceArrays{p.fx.data() + b, p.fy.data() + b, p.fz.data() + b, p.tx.data() + b,
                             p.ty.data() + b, p.tz.data() + b});

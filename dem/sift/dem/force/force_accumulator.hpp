@@ -23,6 +23,11 @@ class ForceAccumulator {
   // new records: the ghosts' count changes at nearly every build, and clearing all records then
   // (half a megabyte on the soft paper scene) was 17 us of the build's serial part.
   void resize(std::size_t n) { records_.resize(stride * n, 0.0); }
+  // A record's start before the pair loop sums into it: the body force m g, no torque.
+  static void set_body_force(double* r, double m, double gx, double gy, double gz) {
+    r[0] = m * gx, r[1] = m * gy, r[2] = m * gz, r[3] = 0.0;
+    r[4] = r[5] = r[6] = r[7] = 0.0;
+  }
   double* data() { return records_.data(); }  // 64-byte aligned
   double* record(int k) { return records_.data() + stride * static_cast<std::ptrdiff_t>(k); }
 

@@ -15,9 +15,9 @@
 // and ghost sums: each phase between two barriers has its own balance, since a split that
 // balances the sum of both phases leaves a thread waiting in one of them (on the soft paper
 // state, 2 threads: the wait at the barrier after the per-particle passes fell from 4.4-5.4 to
-// 1.3-2.3 us a step, +1.5% in all). Each
-// thread adds the ghosts aimed at its kick range in ghost order. Sums therefore happen in a fixed order for a given thread
-// count: results are bitwise deterministic, with no atomics.
+// 1.3-2.3 us a step, +1.5% in all). Each thread adds the ghosts aimed at its kick range in
+// ghost order. Sums therefore happen in a fixed order for a given thread count: results are
+// bitwise deterministic, with no atomics.
 #include "sift/dem/box.hpp"
 #include "sift/dem/neighbor/cell_grid.hpp"
 #include "sift/dem/parallel/thread_private.hpp"

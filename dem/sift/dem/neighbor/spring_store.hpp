@@ -64,27 +64,9 @@ class SpringStore {
       for (const Record& r : s.view()) sorted_[fill_[r.lo]++] = r;
   }
 
-  // How many springs have `key` as the lower key of their pair (after finish).
-  int count(int key) const { return start_[key + 1] - start_[key]; }
-  // Those springs (after finish).
+  // The springs whose lower key is `key` (after finish), each oriented for it.
   std::span<const Record> of(int key) const {
     return {sorted_.data() + start_[key], sorted_.data() + start_[key + 1]};
-  }
-
-  // The spring of the oriented pair (key_i, key_j), or false if it has none.
-  bool find(int id_i, int id_j, double& x, double& y, double& z) const {
-    const bool flip = id_i > id_j;
-    const int lo = flip ? id_j : id_i, hi = flip ? id_i : id_j;
-    for (const Record& r : of(lo)) {
-      if (r.hi == hi) {
-        const double s = flip ? -1.0 : 1.0;
-        x = s * r.x;
-        y = s * r.y;
-        z = s * r.z;
-        return true;
-      }
-    }
-    return false;
   }
 
  private:
