@@ -4,6 +4,10 @@
 // "lammps", docs/engines.md), then the same number of steps on each engine at 1 and 2
 // threads / MPI ranks, the engines interleaved run by run. LAMMPS's time is its own "Loop time"
 // (no dumps in the timed part: one at each end); sift's the wall time of Engine::advance.
+// Neither engine keeps per-contact data in the timed loop (LAMMPS computes its pair/local output
+// only for the dumps at the ends), so sift's contact recording is off there, as `sift run` has it
+// between coarse-graining samples; a second sift column records every step's contacts (what
+// the step before each sample costs), for the price of that output.
 //
 //   dem_vs_lammps [--quick] [--from RUN.ckpt.h5]   (needs lmp on PATH or $SIFT_LMP; mpirun
 //                                                   for 2 ranks)
@@ -88,18 +92,22 @@ int main(int argc, char** argv) {
   const std::regex loop_time(R"(Loop time of ([0-9.eE+-]+) on)");
   fmt::print("# {}: {} particles, {} steps per run, median of {} runs, load {}; host: {}\n", what,
              particles, steps, runs, sift::bench::load_average(), sift::bench::host_description());
-  fmt::print("| workers | sift [particle-steps/s] | LAMMPS [particle-steps/s] | sift / LAMMPS |\n"
-             "|---|---|---|---|\n");
+  fmt::print("| workers | sift [particle-steps/s] | LAMMPS [particle-steps/s] | sift / LAMMPS | "
+             "sift, contacts recorded every step | its ratio |\n|---|---|---|---|---|---|\n");
   for (int workers : {1, 2}) {
-    std::vector<double> ts, tl;
+    std::vector<double> ts, tr, tl;
     for (int r = 0; r < runs; ++r) {
-      dem::DemParams p = paper;
-      p.threads = workers;
-      dem::Engine e(p, scene);
-      e.advance(steps / 10);  // warm up: first rebuilds, caches
-      const auto t0 = std::chrono::steady_clock::now();
-      e.advance(steps);
-      ts.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      for (const bool record : {false, true}) {
+        dem::DemParams p = paper;
+        p.threads = workers;
+        dem::Engine e(p, scene);
+        e.set_record_contacts(record);
+        e.advance(steps / 10);  // warm up: first rebuilds, caches
+        const auto t0 = std::chrono::steady_clock::now();
+        e.advance(steps);
+        (record ? tr : ts)
+            .push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      }
 
       const std::string log = (dir / "log.lammps").string();
       const std::string out = (dir / "lmp.out").string();
@@ -123,11 +131,15 @@ int main(int argc, char** argv) {
       tl.push_back(t);
     }
     const double rs = particles * steps / median(ts), rl = particles * steps / median(tl);
+    const double rr = particles * steps / median(tr);
     fmt::print(stderr, "dem_vs_lammps engine=sift workers={} median_s={:.3f} particle_steps_per_s={:.4g}\n",
                workers, median(ts), rs);
+    fmt::print(stderr, "dem_vs_lammps engine=sift_recording workers={} median_s={:.3f} "
+               "particle_steps_per_s={:.4g}\n", workers, median(tr), rr);
     fmt::print(stderr, "dem_vs_lammps engine=lammps workers={} median_s={:.3f} particle_steps_per_s={:.4g}\n",
                workers, median(tl), rl);
-    fmt::print("| {} | {:.3g} | {:.3g} | {:.2f} |\n", workers, rs, rl, rs / rl);
+    fmt::print("| {} | {:.3g} | {:.3g} | {:.2f} | {:.3g} | {:.2f} |\n", workers, rs, rl, rs / rl, rr,
+               rr / rl);
   }
   fs::remove_all(dir);
 }

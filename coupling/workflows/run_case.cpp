@@ -319,7 +319,8 @@ DemRecord run_sift_dem(const Case& c, const RunCaseOptions& o, RunFile& out, cg:
         engine.advance(n - 1);
       }
       // Contacts are recorded only for the steps that list them (a CG sample, a stored frame
-      // with contacts): on every step they cost about 3% of the DEM (bench/cg_overhead). t_next
+      // with contacts): on every step they would cost 30-40% of a step on the paper scenes
+      // (bench/dem_vs_lammps, its recording column). t_next
       // is the engine's own time after the step, bit for bit.
       const double t_next = t_of(engine.step_count() + 1);
       engine.set_record_contacts(acc.wants(t_next) || (c.output.contacts && frame_due(t_next)));
