@@ -613,17 +613,21 @@ void sample_moments(const Frame& frame, const CgParams& params, const ProfileGri
     }
     const std::size_t nc = frame.contacts.size(), np = frame.size();
     auto chunk = [&](std::size_t n, int t) { return n * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt); };
+    // The team may be smaller than nt (OMP_THREAD_LIMIT, a region inside another): each thread
+    // then takes every team-th chunk, so that none is left out; with a full team, chunk t.
 #pragma omp parallel num_threads(nt) if (nt > 1)
     {
 #ifdef _OPENMP
-      const int t = omp_get_thread_num();
+      const int t = omp_get_thread_num(), team = omp_get_num_threads();
 #else
-      const int t = 0;
+      const int t = 0, team = 1;
 #endif
-      all[t]->run_contacts(chunk(nc, t), chunk(nc, t + 1));
+      for (int c = t; c < nt; c += team) all[c]->run_contacts(chunk(nc, c), chunk(nc, c + 1));
 #pragma omp barrier
-      all[t]->run_particles(chunk(np, t), chunk(np, t + 1), all);
-      all[t]->finish();
+      for (int c = t; c < nt; c += team) {
+        all[c]->run_particles(chunk(np, c), chunk(np, c + 1), all);
+        all[c]->finish();
+      }
     }
   });
   for (int t = 1; t < nt; ++t) out.add(work.threads[static_cast<std::size_t>(t)].partial);

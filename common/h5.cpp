@@ -2,7 +2,9 @@
 
 #include <hdf5.h>
 
+#include <cerrno>
 #include <csignal>
+#include <cstring>
 #include <fmt/core.h>
 
 #include <type_traits>
@@ -393,6 +395,7 @@ File::File(const std::string& path, Mode mode) : path_(path) {
               close_plist);
   checked(H5Pset_fclose_degree(fapl.id(), H5F_CLOSE_STRONG), path, "", "cannot set property list");
   hid_t id = -1;
+  errno = 0;
   switch (mode) {
     case Mode::create_truncate: id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id()); break;
     case Mode::create_exclusive: id = H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl.id()); break;
@@ -400,10 +403,15 @@ File::File(const std::string& path, Mode mode) : path_(path) {
     case Mode::read_write: id = H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.id()); break;
   }
   if (id < 0) {
+    const int os_error = errno;  // the failed open()'s, before anything else can set it
     const bool creating = mode == Mode::create_truncate || mode == Mode::create_exclusive;
     const std::string reason = hdf5_reason();
     std::string what = creating ? "cannot create HDF5 file" : "cannot open as an HDF5 file";
     if (!reason.empty()) what += " (" + reason + ")";
+    // A full disk or quota, or the device failing, is a failed write (exit 3), not bad input: a
+    // checkpoint's temporary file can meet it in the middle of a run.
+    if (creating && (os_error == ENOSPC || os_error == EDQUOT || os_error == EIO))
+      throw WriteError(path, "", what + ": " + std::strerror(os_error));
     throw IoError(path, "", what);
   }
   h_ = Handle(id, close_file);

@@ -17,6 +17,10 @@ std::vector<double> resolved_output_times(const PdeParams& params) {
   if (times.empty())
     for (int k = 1; k <= 10; ++k) times.push_back(params.t_end * k / 10.0);
   for (std::size_t k = 0; k < times.size(); ++k) {
+    // A time past t_end by round-off only (a case's units converted, which the case reader
+    // allows to 1e-9) is t_end: refusing it made `sift pde` fail a case `sift check` accepted.
+    if (times[k] > params.t_end && times[k] <= params.t_end * (1 + output_time_tolerance))
+      times[k] = params.t_end;
     if (!(times[k] > 0.0 && times[k] <= params.t_end))
       throw std::invalid_argument("pde.output_times must lie in (0, t_end]");
     if (k > 0 && !(times[k] > times[k - 1]))

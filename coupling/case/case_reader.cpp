@@ -545,7 +545,8 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where, F
   }
 
   auto& p = c.pde;
-  if (!p.output_times.empty() && p.output_times.back() > p.t_end * (1 + eps))
+  if (!p.output_times.empty() &&
+      p.output_times.back() > p.t_end * (1 + continuum::output_time_tolerance))
     check.fail("pde.output_times", "a time after pde.t_end", "every time <= pde.t_end");
   // central4 (unlimited fourth-order fluxes) has no IMEX split and no meaning without diffusion.
   if (p.scheme == continuum::Scheme::central4) {

@@ -4,9 +4,11 @@
 #include <cmath>
 #include <numbers>
 
+#include "sift/cg/accumulator.hpp"
 #include "sift/cg/sample_cost.hpp"
 #include "sift/cg/kernels/kernel.hpp"
 #include "sift/coupling/case/case_summary.hpp"
+#include "sift/coupling/pipeline/flow_state.hpp"
 #include "sift/dem/neighbor/adaptive_skin.hpp"
 
 namespace sift::coupling {
@@ -184,6 +186,15 @@ std::string case_summary(const Case& c, EstimateHost host) {
                    "costs measured on a 2-core Zen 3 host)\n",
                    cw.seconds, cw.samples, cw.nodes,
                    cw.binned ? "binned by cell" : "point by point", cw.terms);
+  // The flow's state is judged from the transient windows: with fewer than the rule needs, a
+  // run does all its DEM and then ends "too short to judge" (exit 1).
+  std::size_t transient = 0;
+  for (const cg::TimeWindow& tw : cg::make_windows(c.cg)) transient += tw.steady ? 0 : 1;
+  if (transient < FlowStateRule::min_windows)
+    s += fmt::format("# note: cg.windows gives {} transient window(s) and the flow's state needs at "
+                     "least {}: `sift run` would end \"too short to judge\" (exit 1) after the "
+                     "whole DEM; a smaller cg.windows.length or a later cg.windows.stop gives more\n",
+                     transient, FlowStateRule::min_windows);
   const double n = counted_particles(d);
   if (d.threads > 1 && n < f.gain_from_particles)
     s += fmt::format("# note: {:.0f} particles gain nothing from a second thread on the measured "

@@ -1,16 +1,13 @@
 #include "sift/coupling/io/checkpoint.hpp"
 
-#include <fcntl.h>
 #include <fmt/core.h>
-#include <unistd.h>
 
 #include <bit>
-#include <cerrno>
-#include <cstring>
 #include <filesystem>
 #include <map>
 #include <sstream>
 
+#include "sift/coupling/io/durable_rename.hpp"
 #include "sift/coupling/io/run_file.hpp"
 #include "sift/error.hpp"
 
@@ -48,17 +45,7 @@ void write_checkpoint_file(const std::string& path, const std::string& case_toml
     f.close();
     // On disk before it replaces the previous checkpoint (a crash right after the rename must
     // not leave an empty file under the checkpoint's name).
-    const int fd = ::open(tmp.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0 || ::fsync(fd) != 0) {
-      const std::string why = std::strerror(errno);
-      if (fd >= 0) ::close(fd);
-      throw h5::WriteError(tmp, "", "cannot sync the checkpoint to disk: " + why);
-    }
-    ::close(fd);
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec)
-      throw h5::WriteError(tmp, "", "cannot rename the checkpoint into place: " + ec.message());
+    durable_rename(tmp, path, "the checkpoint");
   } catch (...) {
     // The previous checkpoint stays as it was; the half-written one goes.
     std::error_code ec;

@@ -8,6 +8,7 @@
 
 #include "sift/coupling/case/case_reader.hpp"
 #include "sift/coupling/case/case_schema.hpp"
+#include "sift/coupling/io/durable_rename.hpp"
 #include "sift/error.hpp"
 #include "sift/version.hpp"
 
@@ -74,9 +75,8 @@ std::string RunFile::run_id() const {
 void RunFile::commit() {
   file_->flush();
   file_->close();
-  std::error_code ec;
-  fs::rename(partial_, path_, ec);
-  if (ec) throw IoError(partial_, "", "cannot rename to " + path_ + ": " + ec.message());
+  // Synced before the rename: after a crash the final name holds the complete file or nothing.
+  durable_rename(partial_, path_, "the run file");
   committed_ = true;
 }
 

@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <catch2/catch.hpp>
+#include <omp.h>
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -391,6 +392,46 @@ TEST_CASE("cg fields: results agree across thread counts", "[cg]") {
       for (std::size_t n = 0; n < da.contact_stress_dz[v].size(); ++n)
         CHECK(da.contact_stress_dz[v][n] ==
               Approx(db.contact_stress_dz[v][n]).margin(1e-12 * max_abs(da.contact_stress_dz[v])));
+  }
+}
+
+// A team smaller than cg.threads asks for (OMP_THREAD_LIMIT, or a region inside another, as
+// here: nested regions get one thread) must still sample every contact and particle: with one
+// chunk per asked thread, the chunks of the missing threads were dropped without a word.
+TEST_CASE("cg fields: a smaller thread team than asked samples everything", "[cg]") {
+  const Frame f = random_frame(10, 300, 20);
+  CgParams one = params_for(KernelKind::lucy, StressSplit::branch, 0.1);
+  CgParams two = one;
+  two.threads = 2;
+  const ProfileGrid g = make_grid(one, f);
+  const CgFields a = coarse_grain(f, one, g);
+  CgFields b;
+  const int levels = omp_get_max_active_levels();
+  omp_set_max_active_levels(1);  // the inner region gets a team of one
+  int inner_team = 0;
+#pragma omp parallel num_threads(2)
+  {
+#pragma omp single
+    {
+#pragma omp parallel num_threads(2)
+      {
+#pragma omp single
+        inner_team = omp_get_num_threads();
+      }
+      b = coarse_grain(f, two, g);
+    }
+  }
+  omp_set_max_active_levels(levels);
+  REQUIRE(inner_team == 1);
+  std::vector<const std::vector<double>*> fa, fb;
+  for_each_field(a, [&](const std::string&, int, const std::vector<double>& d) { fa.push_back(&d); });
+  for_each_field(b, [&](const std::string&, int, const std::vector<double>& d) { fb.push_back(&d); });
+  REQUIRE(fa.size() == fb.size());
+  for (std::size_t q = 0; q < fa.size(); ++q) {
+    REQUIRE(fa[q]->size() == fb[q]->size());
+    const double scale = std::max(max_abs(*fa[q]), 1e-300);
+    for (std::size_t n = 0; n < fa[q]->size(); ++n)
+      CHECK((*fa[q])[n] == Approx((*fb[q])[n]).margin(1e-12 * scale));
   }
 }
 

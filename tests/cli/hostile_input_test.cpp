@@ -299,3 +299,36 @@ TEST_CASE("the environment's OpenMP thread limit is checked before a run makes a
   CHECK_FALSE(has(r.output, "--resume"));
   fs::remove_all(dir);
 }
+
+TEST_CASE("an output time past pde.t_end by round-off only is t_end, for check and pde alike",
+          "[cli][hostile]") {
+  // The case reader allowed 1e-9 relative beyond t_end (units round off); the solver refused
+  // anything beyond, so `sift pde` failed a case `sift check` accepted.
+  const fs::path dir = scratch_dir("hostile_output_time");
+  const std::string sets = " --set pde.t_end=1.0 --set 'pde.output_times=[0.5,1.0000000001]'";
+  CHECK(run_sift("check " + case_path("pde-inverse.toml") + sets).status == 0);
+  const auto r = run_sift("pde " + case_path("pde-inverse.toml") + sets + " -q -o " +
+                          (dir / "pde.h5").string());
+  INFO(r.output);
+  CHECK(r.status == 0);
+  CHECK(fs::exists(dir / "pde.h5"));
+  // Beyond round-off it is refused, by check, naming the key.
+  require_refused(run_sift("check " + case_path("pde-inverse.toml") +
+                           " --set pde.t_end=1.0 --set 'pde.output_times=[0.5,1.000001]'"),
+                  "key 'pde.output_times'");
+  fs::remove_all(dir);
+}
+
+TEST_CASE("check says when the windows are too few for the flow's state to be judged",
+          "[cli][hostile]") {
+  // quick.toml: windows from 0 every 15 to 285 (20); up to stop = 30 they are 3 (0, 15, 30),
+  // fewer than the 4 the flow-state rule needs, so a run would end "too short to judge".
+  const auto many = run_sift("check " + case_path("quick.toml"));
+  CHECK(many.status == 0);
+  CHECK_FALSE(has(many.output, "transient window"));
+  const auto few = run_sift("check " + case_path("quick.toml") + " --set cg.windows.stop=30");
+  INFO(few.output);
+  CHECK(few.status == 0);
+  CHECK(has(few.output, "# note: cg.windows gives 3 transient window(s) and the flow's state needs "
+                        "at least 4"));
+}

@@ -35,6 +35,8 @@ PdeSolution solve(const PdeParams& params, const std::function<void(double t)>& 
 
 // The integrator `automatic` resolves to (never automatic), and the output times solve() uses.
 Integrator resolved_integrator(const PdeParams& params);
+// The relative round-off by which an output time may pass t_end and still count as t_end.
+inline constexpr double output_time_tolerance = 1e-9;
 std::vector<double> resolved_output_times(const PdeParams& params);
 std::string scheme_name(const PdeParams& params);
 std::string integrator_name(Integrator integrator);
