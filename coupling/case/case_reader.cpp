@@ -408,7 +408,7 @@ void resolve_and_check(Case& c, const std::map<std::string, SourceRef>& where, F
                "a smaller box or fewer particles, or raise limits.max_particles");
   const double steps = std::ceil(d.t_end / d.time_step);
   if (!(n_particles * steps <= c.limits.max_particle_steps))
-    check.fail(c.is_given("dem.time_step") ? "dem.time_step" : "dem.t_end",
+    check.fail(likeliest_key(c, check, {{"dem.t_end", d.t_end}, {"dem.time_step", 1.0 / d.time_step}}),
                fmt::format("{:.3g} particles x {:.3g} steps = {:.3g} particle-steps, more than "
                            "limits.max_particle_steps = {:.3g}",
                            n_particles, steps, n_particles * steps, c.limits.max_particle_steps),

@@ -35,6 +35,13 @@ std::set<std::string> read_manifest(const fs::path& dir) {
 }
 }  // namespace
 
+void remove_plots(const std::string& out_dir) {
+  const fs::path dir(out_dir);
+  std::error_code ec;
+  for (const std::string& name : read_manifest(dir)) fs::remove(dir / name, ec);
+  fs::remove(dir / manifest_name, ec);
+}
+
 bool run_plot_script(const std::string& script, const std::vector<std::string>& args,
                      const std::string& out_dir, bool quiet) {
   return run_plot_script_at(std::string(SIFT_SCRIPTS_DIR) + "/" + script, args, out_dir, quiet);

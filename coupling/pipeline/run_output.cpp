@@ -237,7 +237,8 @@ void write_report(const std::string& dir, const std::string& summary, const std:
                   bool quiet, bool plots) {
   std::filesystem::create_directories(dir);
   write_text_file(dir + "/summary.md", summary);
-  if (plots) run_plot_script("plot_report.py", {run_file, dir}, dir, quiet);
+  // A reused folder's plots are the last run's: without new ones they go, beside a new summary.
+  if (!(plots && run_plot_script("plot_report.py", {run_file, dir}, dir, quiet))) remove_plots(dir);
 }
 
 }  // namespace sift::coupling

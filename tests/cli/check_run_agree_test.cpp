@@ -106,6 +106,8 @@ TEST_CASE("check bounds the work and memory a case implies, and names the key th
   } bad[] = {
       {"dem.time_step=\"tc/inf\"", "dem.time_step", "tc/N with a finite N"},
       {"dem.time_step=\"tc/1e308\"", "dem.time_step", "limits.max_particle_steps"},
+      // The case gives time_step = "tc/50", but the key set here is the one to blame.
+      {"dem.t_end=1e308", "dem.t_end", "limits.max_particle_steps"},
       {"dem.time_step=\"tc/1e-320\"", "dem.time_step", "not a finite step"},  // was: stod, exit 3
       {"cg.dz=1e-7", "cg.dz", "limits.max_profile_values"},
       {"dem.length=65536.5 --set dem.width=65536.5", "dem.length", "limits.max_particles"},

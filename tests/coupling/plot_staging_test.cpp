@@ -12,6 +12,7 @@
 #include <string>
 
 #include "sift/coupling/io/plot_script.hpp"
+#include "sift/coupling/pipeline/run_output.hpp"
 
 namespace fs = std::filesystem;
 using sift::coupling::run_plot_script_at;
@@ -79,5 +80,34 @@ TEST_CASE("plots: a failed script leaves the old plots, a good one replaces them
   CHECK_FALSE(fs::exists(report / "b.png"));
   CHECK(slurp(report / "summary.md") == "the run's table\n");
   CHECK(only_plots_left(report));
+  fs::remove_all(scratch);
+}
+
+// A new report in a reused folder: when its plots fail (here plot_report.py on a run file that
+// is not there) or are not asked for, the last run's plots go, so that the new summary.md never
+// sits beside another run's figures.
+TEST_CASE("plots: a new report without plots of its own removes the last run's", "[plots]") {
+  if (!fs::exists("/usr/bin/python3")) {
+    WARN("no /usr/bin/python3: the staging is not exercised here");
+    return;
+  }
+  const fs::path scratch =
+      fs::temp_directory_path() / ("sift_plot_reuse_" + std::to_string(::getpid()));
+  fs::remove_all(scratch);
+  const fs::path report = scratch / "report";
+  fs::create_directories(report);
+  std::ofstream(report / "notes.txt") << "the user's own file\n";  // not listed: never touched
+  for (const bool plots : {true, false}) {
+    REQUIRE(run_plot_script_at(script(scratch, "old.py", {{"B.png", "last run"}}, 0).string(),
+                               {report.string()}, report.string(), true));
+    REQUIRE(fs::exists(report / "B.png"));
+    sift::coupling::write_report(report.string(), "this run's table\n",
+                                 (scratch / "missing.h5").string(), true, plots);
+    INFO("plots asked: " << plots);
+    CHECK(slurp(report / "summary.md") == "this run's table\n");
+    CHECK_FALSE(fs::exists(report / "B.png"));
+    CHECK_FALSE(fs::exists(report / ".sift-plots"));
+    CHECK(slurp(report / "notes.txt") == "the user's own file\n");
+  }
   fs::remove_all(scratch);
 }

@@ -17,5 +17,9 @@ bool run_plot_script(const std::string& script, const std::vector<std::string>& 
 // The same for a script at any path (tests; sift's own scripts are found by name above).
 bool run_plot_script_at(const std::string& script_path, const std::vector<std::string>& args,
                         const std::string& out_dir, bool quiet);
+// Removes the plots an earlier call left in out_dir (those its .sift-plots lists) and the list:
+// for a folder whose report is new but gets no plots of its own (the script failed or was not
+// run), so that the new summary never sits beside the last run's figures.
+void remove_plots(const std::string& out_dir);
 
 }  // namespace sift::coupling
