@@ -42,6 +42,14 @@ bool only_plots_left(const fs::path& dir) {
   return true;
 }
 
+// An empty scratch folder with a report folder inside: prefix + this process's id.
+fs::path fresh_scratch(const std::string& prefix) {
+  const fs::path scratch = fs::temp_directory_path() / (prefix + std::to_string(::getpid()));
+  fs::remove_all(scratch);
+  fs::create_directories(scratch / "report");
+  return scratch;
+}
+
 }  // namespace
 
 TEST_CASE("plots: a failed script leaves the old plots, a good one replaces them whole",
@@ -50,11 +58,8 @@ TEST_CASE("plots: a failed script leaves the old plots, a good one replaces them
     WARN("no /usr/bin/python3: the staging is not exercised here");
     return;
   }
-  const fs::path scratch =
-      fs::temp_directory_path() / ("sift_plot_staging_" + std::to_string(::getpid()));
-  fs::remove_all(scratch);
+  const fs::path scratch = fresh_scratch("sift_plot_staging_");
   const fs::path report = scratch / "report";
-  fs::create_directories(report);
   std::ofstream(report / "summary.md") << "the run's table\n";  // not a plot: never touched
 
   // First run: two plots.
@@ -91,11 +96,8 @@ TEST_CASE("plots: a new report without plots of its own removes the last run's",
     WARN("no /usr/bin/python3: the staging is not exercised here");
     return;
   }
-  const fs::path scratch =
-      fs::temp_directory_path() / ("sift_plot_reuse_" + std::to_string(::getpid()));
-  fs::remove_all(scratch);
+  const fs::path scratch = fresh_scratch("sift_plot_reuse_");
   const fs::path report = scratch / "report";
-  fs::create_directories(report);
   std::ofstream(report / "notes.txt") << "the user's own file\n";  // not listed: never touched
   for (const bool plots : {true, false}) {
     REQUIRE(run_plot_script_at(script(scratch, "old.py", {{"B.png", "last run"}}, 0).string(),
