@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <system_error>
 
+#include "sift/coupling/io/durable_rename.hpp"
 #include "sift/error.hpp"
 #include "sift/h5/h5.hpp"
 
@@ -30,11 +31,13 @@ void write_text_file(const std::string& path, const std::string& text) {
     std::filesystem::remove(tmp, ec);
     throw h5::WriteError(path, "", std::string("cannot write: ") + std::strerror(e));
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
+  // Synced and renamed as the run file and the checkpoints are: whole under its name or absent.
+  try {
+    durable_rename(tmp, path, "the file");
+  } catch (...) {
+    std::error_code ec;
     std::filesystem::remove(tmp, ec);
-    throw h5::WriteError(path, "", "cannot replace: " + ec.message());
+    throw;
   }
 }
 

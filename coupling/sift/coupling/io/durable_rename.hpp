@@ -2,7 +2,7 @@
 // Putting a finished file under its final name so that a crash or power loss leaves either the
 // old state or the complete new file there, never an empty or truncated one: the file's data is
 // synced to disk before the rename, and the folder after it (the rename itself is then durable).
-// Used for the checkpoints and for the run file's commit (.partial -> .h5).
+// Used for the checkpoints, the run file's commit (.partial -> .h5) and the text files.
 #include <string>
 
 namespace sift::coupling {
