@@ -11,7 +11,9 @@
 // --threads, on N only (one row to profile, or to time two builds against each other).
 //
 // Prints `dem_throughput scene=... threads=... particles=... steps=... median_s=...
-// particle_steps_per_s=...` per measurement and writes the table into docs/performance.md.
+// particle_steps_per_s=...` per measurement, `dem_throughput scene=... speedup_2_over_1=...` per
+// scene measured on 1 and 2 threads, and (with --write-docs) writes the table into
+// docs/performance.md.
 #include "bench_cli.hpp"
 #include "checkpoint_workload.hpp"
 #include "paper_chute.hpp"
@@ -94,6 +96,21 @@ void measure(std::vector<Row>& rows, int runs) {
                    std::max<long long>(1, e.rebuild_count() - row.rebuilds0),
                sift::bench::load_average());
   }
+  // The two-thread speedup of each scene measured on 1 and 2 threads: the median of the rounds'
+  // own ratios (the two runs of a round are seconds apart, so a drift of the host between rounds
+  // cancels), beside the ratio of the medians.
+  for (const auto& one : rows)
+    for (const auto& two : rows)
+      if (one.threads == 1 && two.threads == 2 && one.scene == two.scene &&
+          one.record == two.record && one.steps == two.steps) {
+        std::vector<double> ratio;
+        for (std::size_t r = 0; r < one.times.size(); ++r) ratio.push_back(one.times[r] / two.times[r]);
+        std::sort(ratio.begin(), ratio.end());
+        fmt::print("dem_throughput scene={} contacts={} speedup_2_over_1={:.3f} (rounds {:.3f}-{:.3f}; "
+                   "ratio of the medians {:.3f})\n",
+                   one.scene, one.record ? "on" : "off", ratio[ratio.size() / 2], ratio.front(),
+                   ratio.back(), two.rate / one.rate);
+      }
   std::fflush(stdout);
 }
 

@@ -299,19 +299,34 @@ void NeighborBuilder::finish(bool floor_wall, int threads, NeighborList& out) {
   }
 }
 
+namespace {
+// The owner of a row's slots, as one 8-wide store and a move by the row's length (the next
+// row's store overwrites what this one wrote past its end). A loop per row whose trip count
+// changes from row to row (0-8 slots) mispredicted its exit about once a row: 60 us a build on
+// the soft paper state, 27 000 slots. `out` must have room for 8 slots past the last row's.
+constexpr int owner_store = 8;
+inline int* put_owner(int* __restrict out, int i, int len) {
+  for (int q = 0; q < owner_store; ++q) out[q] = i;
+  for (int q = owner_store; q < len; ++q) out[q] = i;  // rows longer than 8: few
+  return out + len;
+}
+}  // namespace
+
 void NeighborBuilder::finish_owners(NeighborList& out) const {
   std::size_t ns = 0, nb = 0;
   for (const Range& r : range_) ns += r.j.size(), nb += r.base_j.size();
-  out.owner.resize(ns);
-  out.base_owner.resize(nb);
-  int* __restrict owner = out.owner.data();
-  int* __restrict base_owner = out.base_owner.data();
+  out.owner.resize(ns + owner_store);
+  out.base_owner.resize(nb + owner_store);
+  int* owner = out.owner.data();
+  int* base_owner = out.base_owner.data();
   for (const Range& r : range_)
     for (std::size_t k = 0; k < r.row_len.size(); ++k) {
       const int i = r.first + static_cast<int>(k);
-      for (int m = 0; m < r.row_len[k]; ++m) *owner++ = i;
-      for (int m = 0; m < r.base_len[k]; ++m) *base_owner++ = i;
+      owner = put_owner(owner, i, r.row_len[k]);
+      base_owner = put_owner(base_owner, i, r.base_len[k]);
     }
+  out.owner.resize(ns);  // the slack goes; the capacity stays for the next build
+  out.base_owner.resize(nb);
   // The springs are the caller's to set, every slot (the engine restores them, zero where a
   // pair has none, each thread its own rows): no serial pass clears them here.
   for (auto* xi : {&out.xi_x, &out.xi_y, &out.xi_z}) xi->resize(ns);

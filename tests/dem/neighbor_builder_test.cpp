@@ -106,29 +106,41 @@ TEST_CASE("neighbour lists hold exactly the pairs within the skin, sorted or not
         if (sorted) sort_by_cell(p, box);
         const Truth truth = brute_force(p, box);
         REQUIRE(truth.ambiguous == 0);
-        const NeighborList one = build(p, box, 1), three = build(p, box, 3);
+        const NeighborList one = build(p, box, 1);
         std::set<std::pair<int, int>> flowing, base;
         std::size_t slots = 0, base_slots = 0;
         for (int i = 0; i < p.n_flow; ++i) {
           for (int k = one.row[i]; k < one.row[i + 1]; ++k, ++slots) {
             CHECK(one.j[k] > i);
+            CHECK(one.owner[k] == i);  // the slot's row
             if (k > one.row[i]) CHECK(one.j[k] > one.j[k - 1]);  // ascending partners
             flowing.insert({i, one.j[k]});
           }
-          for (int k = one.base_row[i]; k < one.base_row[i + 1]; ++k, ++base_slots)
+          for (int k = one.base_row[i]; k < one.base_row[i + 1]; ++k, ++base_slots) {
             base.insert({i, one.base_j[k]});
+            CHECK(one.base_owner[k] == i);
+          }
         }
         INFO("box " << sc.length << " x " << sc.width << ", " << sc.nf << " flowing, " << sc.nb
                     << " base, " << (sorted ? "sorted" : "unsorted") << ", seed " << seed);
         CHECK(slots == flowing.size());  // no pair listed twice
+        CHECK(one.owner.size() == one.j.size());
+        CHECK(one.base_owner.size() == one.base_j.size());
         CHECK(base_slots == base.size());
         CHECK(flowing == truth.flowing);
         CHECK(base == truth.base);
-        // The same lists, slot for slot, however the rows were shared.
-        CHECK(three.row == one.row);
-        CHECK(three.j == one.j);
-        CHECK(three.base_row == one.base_row);
-        CHECK(three.base_j == one.base_j);
+        // The same lists, slot for slot, however the rows were shared: in thirds, or in the
+        // engine's many chunks (ChunkClaims), more chunks than rows included (empty ones).
+        for (int chunks : {3, 64, 2 * sc.nf + 1}) {
+          INFO(chunks << " ranges");
+          const NeighborList other = build(p, box, chunks);
+          CHECK(other.row == one.row);
+          CHECK(other.j == one.j);
+          CHECK(other.owner == one.owner);
+          CHECK(other.base_row == one.base_row);
+          CHECK(other.base_j == one.base_j);
+          CHECK(other.base_owner == one.base_owner);
+        }
         ++cases;
       }
   CHECK(cases == 20);
