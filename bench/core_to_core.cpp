@@ -1,7 +1,8 @@
 // What a cache line costs between the two cores of this machine, to read beside a two-thread
-// DEM figure: on the 2-vCPU guests here the hypervisor places the vCPUs near each other in some
-// hours and far apart in others, and the engine's two-thread rate follows (docs/performance.md,
-// "Two host states"). Two threads, spinning, hand a block of lines over:
+// DEM figure: on the 2-vCPU guests here the vCPUs are near each other in some hours and far
+// apart in others (presumably the hypervisor's placement), and the engine's two-thread rate
+// follows (docs/performance.md, "Two host states"). Two threads, spinning, hand a block of
+// lines over:
 //   round_trip: a flag set by thread 0, seen by thread 1, answered on a flag of its own and
 //               seen by thread 0: the latency there and back (median of five batches);
 //   own:        thread 0 writes one double of each line of a block of its own (a baseline);
@@ -38,6 +39,7 @@ double pass_ns(int lines, int rounds, Other other) {
   double* b = reinterpret_cast<double*>((reinterpret_cast<std::uintptr_t>(buf.data()) + 63) &
                                         ~std::uintptr_t(63));
   Flag go, done;
+  volatile double sink = 0.0;  // keeps thread 1's reads
   std::thread helper([&] {
     double sum = 0.0;
     for (int r = 1; r <= rounds; ++r) {
@@ -49,7 +51,7 @@ double pass_ns(int lines, int rounds, Other other) {
         for (int i = 0; i < lines; ++i) b[8 * i + 3] += 1.0;
       done.v.store(r, std::memory_order_release);
     }
-    if (sum == -1.0) fmt::print("");  // keeps the reads
+    sink = sum;
   });
   double busy = 0.0;
   for (int r = 1; r <= rounds; ++r) {
@@ -79,7 +81,8 @@ double round_trip_ns(int rounds) {
     while (pong.v.load(std::memory_order_acquire) != r) {
     }
   }
-  const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+  const double ns =
+      std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
   helper.join();
   return ns / rounds;
 }

@@ -104,10 +104,11 @@ void measure(std::vector<Row>& rows, int runs) {
       if (one.threads == 1 && two.threads == 2 && one.scene == two.scene &&
           one.record == two.record && one.steps == two.steps) {
         std::vector<double> ratio;
-        for (std::size_t r = 0; r < one.times.size(); ++r) ratio.push_back(one.times[r] / two.times[r]);
+        for (std::size_t r = 0; r < one.times.size(); ++r)
+          ratio.push_back(one.times[r] / two.times[r]);
         std::sort(ratio.begin(), ratio.end());
-        fmt::print("dem_throughput scene={} contacts={} speedup_2_over_1={:.3f} (rounds {:.3f}-{:.3f}; "
-                   "ratio of the medians {:.3f})\n",
+        fmt::print("dem_throughput scene={} contacts={} speedup_2_over_1={:.3f} "
+                   "(rounds {:.3f}-{:.3f}; ratio of the medians {:.3f})\n",
                    one.scene, one.record ? "on" : "off", ratio[ratio.size() / 2], ratio.front(),
                    ratio.back(), two.rate / one.rate);
       }

@@ -201,9 +201,8 @@ void Engine::rebuild() {
   const int old_rows = static_cast<int>(nl_.row.size()) - 1;  // -1: the first build
   const int nf = p_.n_flow;
   pending_springs_.reset(threads_);
-  sort_for_rebuild(step_);
+  sort_for_rebuild(1, step_);
   permute_share(0, 1);
-  adopt_permuted();
   save_springs(0, 0, old_rows);
   reference_and_bin(1, step_);
   reference_velocities(0, nf);
@@ -234,7 +233,7 @@ void Engine::save_springs(int shard, int begin, int end) {
   }
 }
 
-void Engine::sort_for_rebuild(long long step) {
+void Engine::sort_for_rebuild(int threads, long long step) {
   const int nf = p_.n_flow;
   const std::size_t n = p_.size();
 
@@ -279,9 +278,9 @@ void Engine::sort_for_rebuild(long long step) {
     if (v != &p_.fx && v != &p_.fy && v != &p_.fz && v != &p_.tx && v != &p_.ty && v != &p_.tz)
       permuted_.push_back(v);
   for (auto* v : {&wxi_x_, &wxi_y_, &wxi_z_}) permuted_.push_back(v);
-  permute_spare_.resize(permuted_.size());
-  for (std::size_t a = 0; a < permuted_.size(); ++a) permute_spare_[a].resize(permuted_[a]->size());
-  for (auto& w : permute_int_spare_) w.resize(n);
+  permute_scratch_.resize(threads);
+  for (auto& w : permute_scratch_) w.resize(nf);
+  permute_int_scratch_.resize(nf);
   xr_.resize(n);
   yr_.resize(n);
   zr_.resize(n);
@@ -289,39 +288,27 @@ void Engine::sort_for_rebuild(long long step) {
   vr_.resize(nf);
 }
 
-// Thread `thread` writes the new order's particles [k0, k1) of every array, the part it is
-// likely to own next, into the arrays' spares (the positions also into the reference positions
-// xr_, yr_, zr_); the last thread also copies the base particles' tail, which never moves.
-// adopt_permuted() then swaps each spare with its array. A split by array instead (each thread
-// whole arrays) left half of every thread's lines in the other core's cache after each build:
-// the first kick after a build then took 67 and 42 us on the two threads against 13-16 in the
-// other steps (soft paper state, Zen 5, in an hour of slow core-to-core transfers).
-// Bitwise the same whatever the split: each element is copied, not summed.
+// Array a of the re-sort goes to thread a % threads; the positions also become the reference
+// positions (xr_, yr_, zr_), by the thread that permuted them. The integer arrays are the last
+// thread's: it has one double array fewer wherever the count does not divide.
 void Engine::permute_share(int thread, int threads) {
   const int nf = p_.n_flow;
-  const int k0 = static_cast<int>(static_cast<long long>(nf) * thread / threads);
-  const int k1 = static_cast<int>(static_cast<long long>(nf) * (thread + 1) / threads);
-  const bool last = thread == threads - 1;
   const int* __restrict perm = order_.order.data();
-  auto gather = [&](const auto* __restrict from, auto* __restrict to, std::size_t size) {
-    for (int k = k0; k < k1; ++k) to[k] = from[perm[k]];
-    if (last) std::copy(from + nf, from + size, to + nf);
-  };
-  for (std::size_t a = 0; a < permuted_.size(); ++a) {
-    const std::vector<double>& v = *permuted_[a];
-    double* to = permute_spare_[a].data();
-    gather(v.data(), to, v.size());
+  double* __restrict tmp = permute_scratch_[thread].data();
+  for (std::size_t a = thread; a < permuted_.size(); a += threads) {
+    std::vector<double>& v = *permuted_[a];
+    for (int k = 0; k < nf; ++k) tmp[k] = v[perm[k]];
+    std::copy(tmp, tmp + nf, v.begin());
     std::vector<double>* ref = &v == &p_.x ? &xr_ : &v == &p_.y ? &yr_ : &v == &p_.z ? &zr_ : nullptr;
-    if (ref) std::copy(to + k0, to + (last ? v.size() : k1), ref->data() + k0);
+    if (ref) std::copy(v.begin(), v.end(), ref->begin());
   }
-  gather(p_.species.data(), permute_int_spare_[0].data(), p_.species.size());
-  gather(p_.id.data(), permute_int_spare_[1].data(), p_.id.size());
-}
-
-void Engine::adopt_permuted() {
-  for (std::size_t a = 0; a < permuted_.size(); ++a) permuted_[a]->swap(permute_spare_[a]);
-  p_.species.swap(permute_int_spare_[0]);
-  p_.id.swap(permute_int_spare_[1]);
+  if (thread == threads - 1) {
+    int* __restrict itmp = permute_int_scratch_.data();
+    for (auto* v : {&p_.species, &p_.id}) {
+      for (int k = 0; k < nf; ++k) itmp[k] = (*v)[perm[k]];
+      std::copy(itmp, itmp + nf, v->begin());
+    }
+  }
 }
 
 void Engine::reference_and_bin(int ranges, long long step) {
@@ -594,7 +581,6 @@ void Engine::advance_impl(long long n) {
   const double h = 0.5 * dt_;
   const double gravity[3] = {gravity_.x(), gravity_.y(), gravity_.z()};
   const long long step0 = step_;  // read before the region: thread 0 writes step_ inside it
-  const int n_total = static_cast<int>(p_.size());
   std::vector<double> moved(threads_, 0.0), overlap(threads_, 0.0);
   std::exception_ptr error;
   std::vector<std::exception_ptr> save_error(threads_);  // each thread's own, read by thread 0
@@ -628,14 +614,14 @@ void Engine::advance_impl(long long n) {
       if (rebuilt) {
         // The rebuild, in six phases between barriers: thread 0 wraps and finds the new
         // order; every thread permutes its share of the arrays and saves the springs of its
-        // own rows of the old list (by the particles' new indices); thread 0 adopts the
-        // permuted arrays, measures the reference flow and bins while the last thread sorts
-        // the saved springs; every thread sets its share of the reference velocities and
-        // finds the partners of the chunks of new rows it claims; thread 0 assembles the
-        // lists while the last thread fills the slots' owners and packs the positions; every
-        // thread restores the springs of its own new rows (which only it reads in the force
-        // loop, so no barrier follows). One thread works alone only where the work is a scan
-        // that cannot be split without changing its order.
+        // own rows of the old list (by the particles' new indices); thread 0 measures the
+        // reference flow and bins while the last thread sorts the saved springs; every thread
+        // sets its share of the reference velocities and finds the partners of the chunks of
+        // new rows it claims; thread 0 assembles the lists while the last thread fills the
+        // slots' owners and packs the positions; every thread restores the springs of its own
+        // new rows (which only it reads in the force loop, so no barrier follows). One thread
+        // works alone only where the work is a scan that cannot be split without changing its
+        // order.
         auto alone = [&](auto&& work) {
           if (t == 0 && !error) {
             try {
@@ -648,7 +634,7 @@ void Engine::advance_impl(long long n) {
         };
         alone([&] {
           check_state(worst);
-          sort_for_rebuild(step);
+          sort_for_rebuild(threads_, step);
         });
         if (!error) {
           permute_share(t, threads_);
@@ -674,11 +660,9 @@ void Engine::advance_impl(long long n) {
             }
           }
         };
-        // n_total, not p_.size(): thread 0 swaps p_'s arrays meanwhile (adopt_permuted).
-        auto sort_springs = [&] { pending_springs_.finish(n_total); };
+        auto sort_springs = [&] { pending_springs_.finish(static_cast<int>(p_.size())); };
         help(sort_error, sort_springs);
         alone([&] {
-          adopt_permuted();  // first: p_ then matches order_ even if a save failed
           for (const auto& e : save_error)
             if (e) std::rethrow_exception(e);
           reference_and_bin(threads_ > 1 ? threads_ * search_chunks_per_thread : 1, step);

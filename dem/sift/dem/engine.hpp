@@ -150,21 +150,21 @@ class Engine {
   // scans: sort_for_rebuild (one thread), permute_share and save_springs (each thread its share
   // of the arrays and its own rows of the old list), reference_and_bin (one thread, while
   // another sorts the saved springs: SpringStore::finish), reference_velocities and the
-  // builder's rows (chunks of the new rows, dealt out as the threads ask), assemble_lists (one thread, while
-  // another runs finish_owners), restore_springs (each thread its own rows of the new list).
+  // builder's rows (chunks of the new rows, dealt out as the threads ask), assemble_lists (one
+  // thread, while another runs finish_owners), restore_springs (each thread its own rows of the
+  // new list).
   // rebuild() runs them all on one thread.
   void rebuild();
   // The touching pairs' springs of rows [begin, end) of the old list, kept into shard `shard`
   // by the pair's new internal indices (new_index_): the slots are about to be renumbered, and
   // restore_springs then reads the store in row order, near in memory, where ids were random.
   void save_springs(int shard, int begin, int end);
-  // Wrap, skin, the new cell order (order_, new_index_) and the buffers of the phases after it;
-  // `step` is the step the current positions belong to.
-  void sort_for_rebuild(long long step);
-  // Thread `thread`'s share of the re-sort: its range of every array, into the spares; then
-  // (one thread, after a barrier) the spares become the arrays.
+  // Wrap, skin, the new cell order (order_, new_index_) and the buffers of the phases after it,
+  // for `threads` threads; `step` is the step the current positions belong to.
+  void sort_for_rebuild(int threads, long long step);
+  // Thread `thread`'s share of the re-sort: arrays thread, thread + threads, ... (bitwise the
+  // same whatever the split: each array is copied, not summed).
   void permute_share(int thread, int threads);
-  void adopt_permuted();
   // The reference flow of the new order, and the partner search's cells (the re-sort's own
   // binning where the grids agree).
   void reference_and_bin(int ranges, long long step);
@@ -212,7 +212,7 @@ class Engine {
   NeighborList nl_;
   NeighborBuilder builder_;
   // The partner search on several threads runs in chunks of rows dealt out as it goes
-  // (ChunkClaims): a split fixed in advance left one thread waiting 70-80 us a build for the
+  // (ChunkClaims): a split fixed in advance left one thread waiting 78-130 us a build for the
   // other (soft paper state, Zen 5), whichever core was slower that hour. The lists are the
   // same however the rows are chunked (NeighborBuilder).
   static constexpr int search_chunks_per_thread = 32;
@@ -221,8 +221,8 @@ class Engine {
   std::vector<int> new_index_;   // flowing particle's index after the last re-sort, by old index
   CellOrder order_;               // the last re-sort
   std::vector<std::vector<double>*> permuted_;            // the arrays the re-sort permutes
-  std::vector<std::vector<double>> permute_spare_;  // one per permuted array
-  std::vector<int> permute_int_spare_[2];            // species, id
+  std::vector<std::vector<double>> permute_scratch_;      // one per thread
+  std::vector<int> permute_int_scratch_;
   std::vector<double> xr_, yr_, zr_;        // positions at the last build, internal order
   FlowReference flow_;                      // the reference flow of the last build ...
   std::vector<double> ur_, vr_;             // ... at each flowing particle's reference height

@@ -23,11 +23,11 @@ class ChunkClaims {
       blocks_ = std::make_unique<Block[]>(threads);
       threads_ = threads;
     }
-    for (int t = 0; t < threads; ++t) {
-      const auto lo = static_cast<std::uint64_t>(static_cast<long long>(chunks) * t / threads);
-      const auto hi = static_cast<std::uint64_t>(static_cast<long long>(chunks) * (t + 1) / threads);
-      blocks_[t].span.store(lo | hi << 32, std::memory_order_relaxed);
-    }
+    auto bound = [&](int t) {
+      return static_cast<std::uint64_t>(static_cast<long long>(chunks) * t / threads);
+    };
+    for (int t = 0; t < threads; ++t)
+      blocks_[t].span.store(bound(t) | bound(t + 1) << 32, std::memory_order_relaxed);
   }
   // The next chunk for thread `thread`, or -1 once every chunk is taken.
   int claim(int thread) {
